@@ -72,7 +72,8 @@ def main() -> None:
 
     # scipy RK45 driving the same compiled RHS through a Python wrapper, 50 ms after the drop.
     win = fwd.with_overrides({"stop.t_end_s": 0.05})
-    t_ours, _ = _best(lambda: simulate(win), repeat=5)
+    t_ours, r_win = _best(lambda: simulate(win), repeat=5)
+    t_kernel = min(simulate(win).stats["integration_wall_time_s"] for _ in range(5))
     y0 = initial_state(win)
     m0 = initial_mode(y0, p, 0.0)
     m0[L.MD_RC] = 1
@@ -96,8 +97,13 @@ def main() -> None:
         ("peak traced memory, 20 s run [MB]", f"{peak_py / 1e6:.0f}", "<= 500"),
         ("process max RSS [MB]", f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3:.0f}", ""),
         ("50 ms window: rotordrop [s]", f"{t_ours:.4f}", ""),
+        ("50 ms window: compiled integration only [s]", f"{t_kernel:.4f}",
+         f"nfev {r_win.summary['n_rhs_evaluations']}"),
         ("50 ms window: scipy RK45 + wrapper [s]", f"{t_scipy:.3f}", f"nfev {sol.nfev}"),
-        ("speed-up over the scipy path", f"{t_scipy / t_ours:.0f}x", ">= 300x"),
+        ("scipy time per step [us]", f"{t_scipy / max(len(sol.t) - 1, 1) * 1e6:.1f}", ""),
+        ("rotordrop time per step [us]", f"{t_kernel / r_win.summary['n_steps_accepted'] * 1e6:.2f}", ""),
+        ("speed-up over the scipy path (simulate)", f"{t_scipy / t_ours:.0f}x", ">= 300x"),
+        ("speed-up over the scipy path (kernel)", f"{t_scipy / t_kernel:.0f}x", ">= 300x"),
     ]
     print(f"{'quantity':42s} {'value':>26s}   target")
     for name, val, tgt in rows:

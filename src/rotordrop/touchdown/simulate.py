@@ -69,9 +69,12 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
         bar = tqdm(total=t_end, unit="s", desc="touchdown", leave=False)
     t = 0.0
     termination = "completed"
+    t_kernel = 0.0
     for tb in bounds:
+        tk = time.perf_counter()
         t = integrate(t, tb, y, f, mode, p, atol, sv, L.N_ERR, h_state, stats, out_y, out_o,
                       out_mode, out_peak, ptr, peak, o_cur, g_cur)
+        t_kernel += time.perf_counter() - tk
         if bar is not None:
             bar.update(t - bar.n)
         elif callable(progress):
@@ -100,4 +103,6 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     ds = build_dataset(
         cfg, np.arange(k) * dt_out, out_y[:k], out_o[:k], out_mode[:k], out_peak[:k]
     )
-    return Result.from_run(cfg, ds, termination, stats, t, y, wall)
+    res = Result.from_run(cfg, ds, termination, stats, t, y, wall)
+    res.stats["integration_wall_time_s"] = t_kernel
+    return res

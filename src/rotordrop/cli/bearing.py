@@ -1,11 +1,9 @@
-"""Command-line interface (typer): ``rotordrop bearing`` and ``rotordrop simulate``."""
+"""``rotordrop bearing``: the load-deflection calculator of the auxiliary bearing."""
 
 from __future__ import annotations
 
 import json
 import math
-import sys
-import tomllib
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -13,28 +11,24 @@ import numpy as np
 import typer
 from pydantic import ValidationError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Touchdown of an AMB rotor on its auxiliary ball bearing.")
-
-
-def _fail(message: str, code: int = 2) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code)
+from ._app import app, fail
 
 
 def _bearing_from_file(path: Path):
-    from .bearing import BallBearing, BearingPair
+    """A bearing from a case file (with ``preset``) or from a bare ``[row]``-style table."""
+    from ..bearing import BallBearing, BearingPair
+    from ..casefile import load_config, read_case_file
+    from ..units import convert_tree
 
-    try:
-        data: dict[str, Any] = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        _fail(f"cannot read {path}: {exc}")
+    data: dict[str, Any] = read_case_file(path)
+    if "preset" in data:
+        return load_config(path).auxiliary_bearing.bearing()
     data = data.get("auxiliary_bearing", data)
     arrangement = data.pop("arrangement", "duplex_db")
-    row = data.get("row", data)
-    row = {k: v for k, v in row.items() if k in BallBearing.model_fields}
+    row = convert_tree({k: v for k, v in data.get("row", data).items()
+                        if k in BallBearing.model_fields}, "row.")
     b = BallBearing(**row)
-    return (BearingPair(b) if arrangement == "duplex_db" else b), arrangement
+    return BearingPair(b) if arrangement == "duplex_db" else b
 
 
 def bearing_table(bearing, speed_rad_s: float, radial_m: np.ndarray, axial_m: np.ndarray) -> dict:
@@ -92,13 +86,13 @@ def bearing(
     """Load-deflection table, loaded contact angle and Palmgren torque of a bearing."""
     try:
         if file is not None:
-            b, _ = _bearing_from_file(file)
+            b = _bearing_from_file(file)
         else:
-            from .presets import load_preset
+            from ..presets import load_preset
 
             b = load_preset(preset).auxiliary_bearing.bearing()
     except (ValidationError, ValueError, KeyError) as exc:
-        _fail(str(exc))
+        fail(str(exc))
     table = bearing_table(b, speed_rpm * math.pi / 30, np.linspace(0, max_radial_mm * 1e-3, steps),
                           np.linspace(0, max_axial_mm * 1e-3, steps))
     if as_json:
@@ -121,47 +115,3 @@ def bearing(
             typer.echo(f"  {r[key] * 1e3:8.4f} mm {r['Fr_N'] / 1e3:10.3f} {r['Fa_N'] / 1e3:10.3f} "
                        f"{r['max_ball_load_N']:10.1f} {r['contact_angle_deg']:12.3f} "
                        f"{r['torque_Nm']:12.4f}")
-
-
-@app.command()
-def simulate(
-    preset: Annotated[str, typer.Option(help="parameter set")] = "sun2021",
-    set_: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override (SI)")] = None,
-    t_end: Annotated[float | None, typer.Option("--t-end", help="end time in s")] = None,
-    summary_json: Annotated[Path | None, typer.Option(help="write the summary as JSON")] = None,
-    quiet: Annotated[bool, typer.Option("--quiet")] = False,
-) -> None:
-    """Simulate one touchdown and print its summary (run files come with the config issue)."""
-    from .presets import load_preset
-    from .touchdown import simulate as run
-    from .touchdown.result import summary_json as to_json
-
-    try:
-        cfg = load_preset(preset)
-        overrides: dict[str, Any] = {}
-        for item in set_ or []:
-            if "=" not in item:
-                _fail(f"--set expects KEY=VALUE, got {item!r}")
-            k, v = item.split("=", 1)
-            overrides[k.strip()] = json.loads(v) if v.strip()[:1] in "[{\"tf0123456789-." else v
-        if t_end is not None:
-            overrides["stop.t_end_s"] = t_end
-        cfg = cfg.with_overrides(overrides)
-    except (ValidationError, ValueError, KeyError) as exc:
-        _fail(str(exc))
-    res = run(cfg, progress=not quiet)
-    text = to_json(res.summary)
-    if summary_json is not None:
-        summary_json.write_text(text + "\n")
-    if not quiet:
-        typer.echo(text)
-    if res.is_numerical_failure:
-        raise typer.Exit(1)
-
-
-def main() -> None:
-    app(prog_name="rotordrop")
-
-
-if __name__ == "__main__":
-    sys.exit(main())

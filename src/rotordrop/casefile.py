@@ -1,0 +1,236 @@
+"""Case files (TOML) and the layering preset → file → ``--set`` → Python overrides.
+
+A case file names the preset it starts from and then sets any field of the parameter models
+by its Python name, in SI or as a string with units. Every problem is reported before any
+compute starts, each naming the dotted key, the value given and what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from .config import SCHEMA_VERSION, Config, set_dotted
+from .units import UnitError, convert_tree, si_unit_of, to_si
+
+_MISSING = object()
+
+
+class ConfigError(ValueError):
+    """One or more invalid case values; ``problems`` is a list of (key, value, allowed)."""
+
+    def __init__(self, problems: list[tuple[str, Any, str]]) -> None:
+        self.problems = problems
+        lines = []
+        for key, value, what in problems:
+            shown = "" if value is _MISSING else f" = {value!r}"
+            lines.append(f"{key}{shown}: {what}")
+        super().__init__("; ".join(lines) if len(lines) == 1 else
+                         "invalid case:\n  " + "\n  ".join(lines))
+
+
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The pydantic model class that the location (without the last part) points into."""
+    model: type[BaseModel] = Config
+    for part in loc:
+        field = model.model_fields.get(str(part))
+        if field is None:
+            return None
+        ann = field.annotation
+        candidates = [ann, *getattr(ann, "__args__", ())]
+        nxt = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
+        if nxt is None:
+            return None
+        model = nxt
+    return model
+
+
+_BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
+           "less_than_equal": "<="}
+
+
+def _limit_text(name: str, ctx: dict[str, Any]) -> str:
+    limit = next(iter(ctx.values()))
+    unit = si_unit_of(name)
+    text = f"{limit:.6g}" if isinstance(limit, float) else str(limit)
+    if unit is not None:
+        text += f" {unit[0]}"
+        if unit[0] == "rad":
+            text += f" ({math.degrees(float(limit)):.6g} deg)"
+    return text
+
+
+def problems_from_validation(exc: ValidationError, prefix: str = "") -> list[tuple[str, Any, str]]:
+    """Rewrite pydantic's errors as (dotted key, value, what is allowed)."""
+    out = []
+    for err in exc.errors(include_url=False):
+        loc = tuple(str(p) for p in err["loc"])
+        key = prefix + ".".join(loc) if loc else prefix.rstrip(".") or "(case)"
+        value = err.get("input", _MISSING)
+        kind = err["type"]
+        msg = err["msg"]
+        if kind == "extra_forbidden":
+            parent = _model_at(loc[:-1])
+            allowed = sorted(parent.model_fields) if parent is not None else []
+            msg = "unknown key" + (f"; allowed here: {', '.join(allowed)}" if allowed else "")
+        elif kind == "missing":
+            msg = "required, not given (set it, or start from a preset)"
+            value = _MISSING
+        elif kind in _BOUNDS:
+            msg = f"must be {_BOUNDS[kind]} {_limit_text(loc[-1] if loc else '', err['ctx'])}"
+        elif kind in ("finite_number",):
+            msg = "must be a finite number (NaN and infinity are not allowed)"
+        elif kind == "value_error":
+            msg = msg.removeprefix("Value error, ")
+            if isinstance(value, dict):
+                value = _MISSING
+        elif isinstance(value, dict):
+            value = _MISSING
+        out.append((key, value, msg))
+    return out
+
+
+def read_case_file(path: str | Path) -> dict[str, Any]:
+    """The raw TOML content of a case file (ConfigError naming the file when unreadable)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError([(str(p), _MISSING, f"cannot read the case file ({exc.__class__.__name__}: "
+                            f"{getattr(exc, 'strerror', None) or exc})")]) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([(str(p), _MISSING, f"not valid TOML ({exc})")]) from None
+
+
+def _deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in top.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def build_config(
+    case: dict[str, Any] | None = None,
+    *,
+    preset: str | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> Config:
+    """Layer preset → case dict → dotted overrides, convert units, validate once.
+
+    ``preset`` wins over the case's own ``preset`` key; with neither, the case must be complete.
+    """
+    from .presets import available_presets, load_preset
+
+    case = dict(case or {})
+    problems: list[tuple[str, Any, str]] = []
+    file_preset = case.pop("preset", None)
+    name = preset if preset is not None else file_preset
+    if name is not None and not isinstance(name, str):
+        raise ConfigError([("preset", name, "must be the name of a preset: "
+                            + ", ".join(available_presets()))])
+    version = case.get("schema_version", SCHEMA_VERSION)
+    if version != SCHEMA_VERSION:
+        raise ConfigError([("schema_version", version, f"this rotordrop reads schema_version "
+                            f"{SCHEMA_VERSION}")])
+    try:
+        base = load_preset(name).model_dump(mode="python") if name is not None else {}
+    except KeyError:
+        raise ConfigError([("preset", name, "no such preset; available: "
+                            + ", ".join(available_presets()))]) from None
+    try:
+        converted = convert_tree(case)
+    except UnitError as exc:
+        raise ConfigError([(exc.key, exc.value, str(exc).split(": ", 1)[1])]) from None
+    data = _deep_merge(base, converted)
+    for key, value in (overrides or {}).items():
+        try:
+            set_dotted(data, key, to_si(key, value))
+        except UnitError as exc:
+            problems.append((exc.key, exc.value, str(exc).split(": ", 1)[1]))
+        except KeyError:
+            parent = _model_at(tuple(key.split(".")[:-1]))
+            allowed = sorted(parent.model_fields) if parent is not None else sorted(Config.model_fields)
+            problems.append((key, value, "unknown key; allowed here: " + ", ".join(allowed)))
+    if problems:
+        raise ConfigError(problems)
+    for key, value in _leaves(data):
+        if isinstance(value, float) and not math.isfinite(value):
+            problems.append((key, value, "must be a finite number (NaN and infinity are not allowed)"))
+    if problems:
+        raise ConfigError(problems)
+    try:
+        return Config.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(problems_from_validation(exc)) from None
+
+
+def _leaves(data: dict[str, Any], prefix: str = ""):
+    for k, v in data.items():
+        if isinstance(v, dict):
+            yield from _leaves(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
+def load_config(
+    path: str | Path, *, preset: str | None = None, overrides: dict[str, Any] | None = None
+) -> Config:
+    """The validated configuration of a TOML case file (see ``examples/``)."""
+    return build_config(read_case_file(path), preset=preset, overrides=overrides)
+
+
+def parse_set_option(item: str) -> tuple[str, Any]:
+    """``KEY=VALUE`` from the command line: VALUE is read as a TOML value, else as a string."""
+    if "=" not in item:
+        raise ConfigError([(item, _MISSING, "--set expects KEY=VALUE")])
+    key, raw = (s.strip() for s in item.split("=", 1))
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+# ---- writing ------------------------------------------------------------------------------
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def config_to_toml(cfg: Config) -> str:
+    """The complete validated case as TOML (SI values; unset optional values as comments).
+
+    ``load_config`` of this text gives back an equal ``Config``: floats are written with
+    ``repr``, which round-trips exactly.
+    """
+    lines = [f"# rotordrop case, complete and validated (SI units); parameter set {cfg.parameter_set!r}"]
+
+    def table(name: str, data: dict[str, Any]) -> None:
+        scalars = {k: v for k, v in data.items() if not isinstance(v, dict)}
+        subs = {k: v for k, v in data.items() if isinstance(v, dict)}
+        if name:
+            lines.append("")
+            lines.append(f"[{name}]")
+        for k, v in scalars.items():
+            lines.append(f"# {k} not set (default)" if v is None else f"{k} = {_toml_value(v)}")
+        for k, v in subs.items():
+            table(f"{name}.{k}" if name else k, v)
+
+    table("", cfg.model_dump(mode="python"))
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,26 @@
+"""Command-line interface: ``rotordrop bearing | params | simulate``."""
+
+from __future__ import annotations
+
+import sys
+
+from . import bearing as _bearing  # noqa: F401  (registers the command)
+from . import params as _params  # noqa: F401
+from . import simulate as _simulate  # noqa: F401
+from ._app import EXIT_NUMERICAL, app, state
+from .bearing import bearing_table
+
+__all__ = ["app", "bearing_table", "main"]
+
+
+def main() -> None:
+    # typer's standalone mode already turns usage errors into exit 2 and Ctrl-C into 130;
+    # what is left is an unexpected error, shown without a traceback unless --debug.
+    try:
+        app(prog_name="rotordrop")
+    except Exception as exc:
+        if state["debug"]:
+            raise
+        print(f"error: internal error ({exc.__class__.__name__}: {exc}); rerun with --debug "
+              "for the traceback", file=sys.stderr)
+        sys.exit(EXIT_NUMERICAL)

@@ -1,0 +1,108 @@
+"""``rotordrop params list | show NAME | validate FILE | schema``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from ..casefile import ConfigError, load_config
+from ..schema import case_json_schema
+from ..units import si_unit_of
+from ._app import app, fail
+
+params_app = typer.Typer(no_args_is_help=True, help="Parameter sets (presets) and case files.")
+app.add_typer(params_app, name="params")
+
+
+def _flatten(d: dict[str, Any], prefix: str = ""):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from _flatten(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
+def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str, str]]:
+    """Key, value, SI unit and provenance of every field of a configuration."""
+    rows = []
+    for key, value in _flatten(cfg.model_dump(mode="json")):
+        unit = si_unit_of(key)
+        p = provenance.get(key, {})
+        rows.append({
+            "key": key,
+            "value": "(not set)" if value is None else (f"{value:.6g}" if isinstance(value, float)
+                                                       else str(value)),
+            "unit": unit[0] if unit else "",
+            "kind": p.get("kind", "default"),
+            "source": "; ".join(x for x in (p.get("source", ""), p.get("note", "")) if x),
+        })
+    return rows
+
+
+def _print_rows(rows: list[dict[str, str]]) -> None:
+    wk = max(len(r["key"]) for r in rows)
+    wv = max(len(r["value"]) for r in rows)
+    wu = max(len(r["unit"]) for r in rows)
+    typer.echo(f"{'key':{wk}s}  {'value':>{wv}s}  {'unit':{wu}s}  {'provenance':10s}  source")
+    for r in rows:
+        typer.echo(f"{r['key']:{wk}s}  {r['value']:>{wv}s}  {r['unit']:{wu}s}  {r['kind']:10s}  "
+                   f"{r['source']}")
+
+
+@params_app.command("list")
+def list_() -> None:
+    """The available parameter sets and their sources."""
+    from ..presets import available_presets, preset_citation
+
+    for name in available_presets():
+        typer.echo(f"{name:12s} {preset_citation(name)}")
+
+
+@params_app.command()
+def show(
+    name: Annotated[str, typer.Argument(help="preset name")],
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,
+) -> None:
+    """Every value of a preset with its unit and provenance."""
+    from ..presets import available_presets, load_preset
+    from ..runfile import case_provenance
+
+    if name not in available_presets():
+        fail(f"preset = {name!r}: no such preset; available: {', '.join(available_presets())}")
+    cfg = load_preset(name)
+    rows = parameter_rows(cfg, case_provenance(cfg))
+    if as_json:
+        typer.echo(json.dumps(rows, indent=2))
+    else:
+        _print_rows(rows)
+
+
+@params_app.command()
+def validate(
+    file: Annotated[Path, typer.Argument(help="TOML case file")],
+    set_: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
+    show_all: Annotated[bool, typer.Option("--show", help="print the resolved case as TOML")] = False,
+) -> None:
+    """Check a case file (units, ranges, unknown keys) without computing anything."""
+    from ..casefile import config_to_toml, parse_set_option
+
+    try:
+        overrides = dict(parse_set_option(s) for s in set_ or [])
+        cfg = load_config(file, overrides=overrides)
+    except ConfigError as exc:
+        fail(str(exc))
+    if show_all:
+        typer.echo(config_to_toml(cfg), nl=False)
+    else:
+        typer.echo(f"{file}: valid (parameter set {cfg.parameter_set!r}, model {cfg.model}, "
+                   f"c_Tf = {cfg.auxiliary_bearing.friction_torque_coefficient:g}, "
+                   f"t_end = {cfg.stop.t_end_s:g} s)")
+
+
+@params_app.command()
+def schema() -> None:
+    """JSON Schema of a case file, for editors (numbers in SI or strings with units)."""
+    typer.echo(json.dumps(case_json_schema(), indent=2))

@@ -1,0 +1,99 @@
+"""``rotordrop simulate``: one touchdown from a case file and/or a preset, to a run file."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from ..casefile import ConfigError, build_config, parse_set_option, read_case_file
+from ..units import si_unit_of
+from ._app import EXIT_INTERRUPTED, EXIT_NUMERICAL, app, fail
+
+
+def summary_table(summary: dict[str, Any]) -> str:
+    """The summary as an aligned two-column table with the unit each key names."""
+    width = max(len(k) for k in summary)
+    lines = []
+    for key, value in summary.items():
+        unit = si_unit_of(key)
+        if isinstance(value, float):
+            text = "n/a" if math.isnan(value) else f"{value:.6g}"
+        elif isinstance(value, list):
+            text = ", ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in value)
+        else:
+            text = str(value)
+        lines.append(f"  {key:{width}s}  {text}{' ' + unit[0] if unit and text != 'n/a' else ''}")
+    return "\n".join(lines)
+
+
+def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
+                 t_end: float | None):
+    """The validated case from the CLI layering preset → file → --set → --t-end."""
+    data = read_case_file(case) if case is not None else {}
+    if case is None and preset is None:
+        preset = "sun2021"
+    overrides = dict(parse_set_option(s) for s in sets or [])
+    if t_end is not None:
+        overrides["stop.t_end_s"] = t_end
+    return build_config(data, preset=preset, overrides=overrides)
+
+
+def check_writable(path: Path, option: str) -> None:
+    parent = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        fail(f"{option} = {str(path)!r}: is a folder; give a file name")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        fail(f"{option} = {str(path)!r}: cannot create its folder ({exc.strerror})")
+    if not os.access(parent, os.W_OK):
+        fail(f"{option} = {str(path)!r}: folder is not writable")
+
+
+@app.command()
+def simulate(
+    case: Annotated[Path | None, typer.Argument(help="TOML case file")] = None,
+    preset: Annotated[str | None, typer.Option(help="parameter set (default sun2021)")] = None,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", help="KEY=VALUE override, VALUE in SI or with units ('0.2 mm')")] = None,
+    t_end: Annotated[float | None, typer.Option("--t-end", help="end time in s")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="run file (.nc)")] = None,
+    summary_json: Annotated[Path | None, typer.Option(help="write the summary as JSON")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="no progress bar or table")] = False,
+) -> None:
+    """Simulate one touchdown; write its run file and print its summary."""
+    from ..runfile import atomic_write, save_result
+    from ..touchdown import simulate as run
+    from ..touchdown.result import summary_json as to_json
+
+    try:
+        cfg = resolve_case(case, preset, set_, t_end)
+    except ConfigError as exc:
+        fail(str(exc))
+    for path, option in ((output, "--output"), (summary_json, "--summary-json")):
+        if path is not None:
+            check_writable(path, option)
+    try:
+        res = run(cfg, progress=not quiet)
+        if output is not None:
+            save_result(res, output)
+        if summary_json is not None:
+            text = to_json(res.summary) + "\n"
+            atomic_write(summary_json, lambda tmp: tmp.write_text(text))
+    except KeyboardInterrupt:
+        typer.echo("\ninterrupted: no run file written", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    if not quiet:
+        typer.echo(f"rotordrop: {cfg.parameter_set}, c_Tf = "
+                   f"{cfg.auxiliary_bearing.friction_torque_coefficient:g}: {res.termination}")
+        typer.echo(summary_table(res.summary))
+        if output is not None:
+            typer.echo(f"run file: {output}")
+    if res.is_numerical_failure:
+        typer.echo(f"error: numerical failure ({res.termination}); the run file, if any, is marked "
+                   "valid_result = false", err=True)
+        raise typer.Exit(EXIT_NUMERICAL)

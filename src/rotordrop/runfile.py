@@ -1,0 +1,147 @@
+"""Run files: one self-describing NetCDF-4 file per touchdown, written atomically.
+
+The file is plain NetCDF-4/HDF5 (xarray + h5netcdf, gzip-compressed, lossless), readable by
+any NetCDF or HDF5 reader. Global attributes carry what a reviewer needs without rotordrop:
+package version, the complete validated case (TOML text and exact JSON), parameter set and
+provenance, solver settings and statistics, termination and summary (JSON strings where the
+value is not a scalar).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import uuid
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import xarray as xr
+
+from ._version import __version__
+from .casefile import config_to_toml
+from .config import Config
+from .touchdown.result import Result
+
+# Global attributes that rotordrop adds on saving and takes back off on loading, so that the
+# loaded dataset is identical to the saved one.
+_RUN_ATTRS = (
+    "history", "references", "rotordrop_version", "case_toml", "config_json", "provenance_json",
+    "solver_settings_json", "solver_statistics_json", "termination", "summary_json",
+    "valid_result",
+)
+
+
+def case_provenance(cfg: Config) -> dict[str, dict[str, str]]:
+    """Dotted key → provenance; values changed from the preset are marked ``case``."""
+    from .presets import available_presets, load_preset, preset_provenance
+
+    if cfg.parameter_set not in available_presets():
+        return {}
+    prov = {k: vars(v) for k, v in preset_provenance(cfg.parameter_set).items()}
+    ref = dict(_flatten(load_preset(cfg.parameter_set).model_dump(mode="json")))
+    for key, value in _flatten(cfg.model_dump(mode="json")):
+        if key in ref and ref[key] != value:
+            prov[key] = {"kind": "case", "source": "set in the case or an override",
+                         "note": f"preset value {ref[key]!r}"}
+    return prov
+
+
+def _flatten(d: dict[str, Any], prefix: str = ""):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from _flatten(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
+def _json(value: Any) -> str:
+    # allow_nan keeps NaN metrics (e.g. a transition time that does not exist) exact on reload.
+    return json.dumps(value, sort_keys=True, allow_nan=True)
+
+
+def run_attributes(result: Result, command: str | None = None) -> dict[str, str]:
+    from .presets import available_presets, preset_citation
+
+    cfg = result.config
+    refs = [preset_citation(cfg.parameter_set)] if cfg.parameter_set in available_presets() else []
+    refs.append("rotordrop model reconstruction: shared/design/model.md")
+    now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    cmd = command if command is not None else " ".join(Path(a).name if i == 0 else a
+                                                       for i, a in enumerate(sys.argv))
+    return {
+        "history": f"{now} rotordrop {__version__}: {cmd}",
+        "references": "\n".join(refs),
+        "rotordrop_version": __version__,
+        "case_toml": config_to_toml(cfg),
+        "config_json": cfg.model_dump_json(),
+        "provenance_json": _json(case_provenance(cfg)),
+        "solver_settings_json": _json(cfg.solver.model_dump(mode="json")),
+        "solver_statistics_json": _json(result.stats),
+        "termination": result.termination,
+        "valid_result": "false" if result.is_numerical_failure else "true",
+        "summary_json": _json(result.summary),
+    }
+
+
+def _encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
+    enc: dict[str, dict[str, Any]] = {}
+    for name, var in ds.variables.items():
+        e: dict[str, Any] = {"zlib": True, "complevel": 4, "shuffle": True}
+        if var.dtype.kind == "f":
+            e["_FillValue"] = None  # no fill value: every stored number is a real sample
+        enc[name] = e
+    return enc
+
+
+def atomic_write(path: Path, write) -> Path:
+    """Call ``write(tmp_path)`` on a temporary file beside ``path``, then rename it into place.
+
+    An interruption (Ctrl-C included) at any point leaves no file under the final name and no
+    temporary file behind.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.name}.{uuid.uuid4().hex[:12]}.part"
+    try:
+        write(Path(tmp))
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def save_result(result: Result, path: str | Path, *, command: str | None = None) -> Path:
+    """Write ``result`` as a NetCDF-4 run file, atomically.
+
+    A numerical failure is written too (its history is what one debugs), but with
+    ``valid_result = "false"`` and the failure as ``termination``, so that no reader mistakes
+    it for a valid run; ``load_result`` refuses it unless asked with ``allow_invalid``."""
+    ds = result.dataset.copy()
+    ds.attrs = {**ds.attrs, **run_attributes(result, command)}
+    enc = _encoding(ds)
+    return atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc))
+
+
+def load_result(path: str | Path, *, allow_invalid: bool = False) -> Result:
+    """The ``Result`` saved in a run file: config, dataset, termination, stats and summary."""
+    with xr.open_dataset(path, engine="h5netcdf") as f:
+        ds = f.load()
+    attrs = dict(ds.attrs)
+    missing = [k for k in ("config_json", "termination", "summary_json") if k not in attrs]
+    if missing:
+        raise ValueError(f"{path} is not a rotordrop run file (missing attributes {missing})")
+    if attrs.get("valid_result") == "false" and not allow_invalid:
+        raise ValueError(f"{path} holds a numerical failure ({attrs['termination']}), not a valid "
+                         "result; load_result(..., allow_invalid=True) reads it anyway")
+    cfg = Config.model_validate_json(attrs["config_json"])
+    stats = json.loads(attrs["solver_statistics_json"])
+    summary = json.loads(attrs["summary_json"])
+    ds.attrs = {k: v for k, v in attrs.items() if k not in _RUN_ATTRS}
+    for var in ds.variables.values():
+        var.encoding = {}
+    return Result(cfg, ds, str(attrs["termination"]), stats, summary)

@@ -1,0 +1,90 @@
+"""Run files: self-describing, identical on reload, written atomically."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import rotordrop as rd
+from rotordrop.runfile import atomic_write
+
+
+@pytest.fixture(scope="module")
+def short_result():
+    cfg = rd.load_preset("sun2021").with_overrides(
+        {"stop.t_end_s": 0.02, "auxiliary_bearing.friction_torque_coefficient": 2.0})
+    return rd.simulate(cfg)
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b):
+        return True
+    return type(a) is type(b) and a == b
+
+
+def test_round_trip_is_exact(tmp_path, short_result):
+    path = rd.save_result(short_result, tmp_path / "run.nc")
+    back = rd.load_result(path)
+    xr.testing.assert_identical(short_result.dataset, back.dataset)
+    for name in short_result.dataset.variables:
+        a = short_result.dataset[name].values
+        b = back.dataset[name].values
+        assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), name
+    assert back.summary.keys() == short_result.summary.keys()
+    assert all(_same(short_result.summary[k], back.summary[k]) for k in back.summary)
+    assert back.stats == short_result.stats
+    assert back.config == short_result.config
+    assert back.termination == short_result.termination
+
+
+def test_file_is_self_describing(tmp_path, short_result):
+    path = rd.save_result(short_result, tmp_path / "run.nc", command="rotordrop simulate test")
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        a = dict(ds.attrs)
+        assert ds["normal_force"].attrs["units"] == "N"
+        assert ds["time"].attrs["units"] == "s"
+        assert ds["x"].encoding.get("zlib") or ds["x"].encoding.get("compression") == "gzip"
+    assert a["Conventions"].startswith("CF-")
+    assert a["rotordrop_version"] == rd.__version__ and rd.__version__ in a["source"]
+    assert "rotordrop simulate test" in a["history"]
+    assert "Sun" in a["references"]
+    assert a["parameter_set"] == "sun2021"
+    assert a["valid_result"] == "true"
+    assert rd.Config.model_validate_json(a["config_json"]) == short_result.config
+    assert "friction_torque_coefficient = 2.0" in a["case_toml"]
+    prov = json.loads(a["provenance_json"])
+    assert prov["auxiliary_bearing.friction_torque_coefficient"]["kind"] == "case"
+    assert prov["geometry.radial_clearance_m"]["kind"] == "paper"
+    assert json.loads(a["solver_settings_json"])["rtol"] == short_result.config.solver.rtol
+    assert json.loads(a["solver_statistics_json"])["n_steps_accepted"] > 0
+    assert json.loads(a["summary_json"])["termination"] == a["termination"]
+
+
+def test_numerical_failure_is_marked_and_refused(tmp_path):
+    cfg = rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.01, "solver.max_steps": 5})
+    res = rd.simulate(cfg)
+    assert res.termination == "max_steps"
+    path = rd.save_result(res, tmp_path / "failed.nc")
+    with pytest.raises(ValueError, match="numerical failure"):
+        rd.load_result(path)
+    assert rd.load_result(path, allow_invalid=True).termination == "max_steps"
+
+
+def test_atomic_write_leaves_nothing_on_interrupt(tmp_path):
+    target = tmp_path / "x.nc"
+
+    def write(tmp):
+        tmp.write_bytes(b"partial")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        atomic_write(target, write)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_not_a_run_file(tmp_path):
+    p = tmp_path / "plain.nc"
+    xr.Dataset({"a": ("t", np.arange(3.0))}).to_netcdf(p, engine="h5netcdf")
+    with pytest.raises(ValueError, match="not a rotordrop run file"):
+        rd.load_result(p)
