@@ -19,3 +19,12 @@ def make_row(**kw) -> BallBearing:
                 inner_conformity=0.52, outer_conformity=0.53, contact_angle_rad=np.radians(15))
     base.update(kw)
     return BallBearing(**base)
+
+
+@pytest.fixture(scope="session")
+def paper_runs(preset):
+    """The paper's two full cases on the preset: c_Tf = 0.1 (20 s) and c_Tf = 2 (to its stop)."""
+    from rotordrop import simulate
+
+    return {ctf: simulate(preset.with_overrides({"auxiliary_bearing.friction_torque_coefficient": ctf}))
+            for ctf in (0.1, 2.0)}

@@ -192,6 +192,40 @@ class StopConfig(_Section):
     )
 
 
+class AnalysisConfig(_Section):
+    """Post-processing definitions (model.md §9; the quantitative details are ASSUMPTIONs)."""
+
+    force_windows_s: tuple[tuple[float, float], ...] = Field(
+        default=((0.0, 0.5), (0.5, 5.0), (5.0, 20.0)),
+        description="[start, end) windows of the maximum-force metrics (the paper's three)",
+    )
+    whirl_filter_s: float | None = Field(
+        default=None, gt=0.0, description="moving-average length of the whirl speed; None: one "
+        "spin period 2π/Ω(0)",
+    )
+    final_window_s: float = Field(
+        default=0.05, gt=0.0, description="end window for the whirl direction, steady whirl "
+        "speed, final deflection and steady axial position",
+    )
+    transition_tolerance: float = Field(
+        default=0.02, gt=0.0, lt=1.0, description="T_t: fluctuation below this × steady value"
+    )
+    transition_window_s: float = Field(
+        default=0.1, gt=0.0, description="window of the sliding-window T_t variant"
+    )
+    irregular_fluctuation: float = Field(
+        default=0.1, gt=0.0, description="forward needs (max − min)/mean of the filtered whirl "
+        "speed in the end window below this; else irregular",
+    )
+
+    @model_validator(mode="after")
+    def _check_windows(self) -> AnalysisConfig:
+        for i, (a, b) in enumerate(self.force_windows_s):
+            if not (0.0 <= a < b):
+                raise ValueError(f"force_windows_s[{i}] = [{a}, {b}]: need 0 <= start < end")
+        return self
+
+
 class Config(_Section):
     """A complete touchdown case."""
 
@@ -207,6 +241,7 @@ class Config(_Section):
     initial_state: InitialStateConfig
     solver: SolverConfig = SolverConfig()
     stop: StopConfig = StopConfig()
+    analysis: AnalysisConfig = AnalysisConfig()
 
     @model_validator(mode="after")
     def _check_consistency(self) -> Config:

@@ -1,8 +1,8 @@
-"""``make demo``: the bearing calculator on the preset bearing, then the paper's two cases.
+"""``make demo``: the paper's main case, end to end.
 
-Writes ``demo-output/`` with each run's summary (JSON) and first figures (orbit against the
-clearance circle, normal force against time). The full figure set and the HTML report belong
-to the analysis issue.
+Prints the preset bearing's load-deflection table, runs ``sun2021`` at c_Tf = 0.1 for 20 s
+and at c_Tf = 2 until its stop (backward whirl at 0.5 s), and writes to ``demo-output/``: both
+run files, the figures of each run, the c_Tf comparison figures and one HTML report.
 """
 
 from __future__ import annotations
@@ -14,40 +14,20 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
-from . import load_preset, simulate
-from .cli import bearing_table
-from .touchdown.result import summary_json
+from . import load_preset, save_result, simulate
+from .analysis.plots import PLOT_KINDS, plot_max_force_vs_ctf, plot_whirl_vs_ctf
+from .analysis.report import write_report
+from .cli.bearing import bearing_table
 
 
-def _figures(res, out: Path, tag: str) -> list[Path]:
-    ds = res.dataset
-    c = res.config.geometry.radial_clearance_m * 1e3
-    fig, ax = plt.subplots(figsize=(5, 5))
-    first = ds.sel(time=slice(0.0, 0.05))
-    t_last = float(ds.time[-1])
-    last = ds.sel(time=slice(t_last - 0.05, t_last))
-    ax.plot(first.x * 1e3, first.y * 1e3, lw=0.6, label="0-0.05 s")
-    ax.plot(last.x * 1e3, last.y * 1e3, lw=0.8, label=f"{t_last - 0.05:.2f}-{t_last:.2f} s")
-    th = np.linspace(0, 2 * np.pi, 400)
-    ax.plot(c * np.cos(th), c * np.sin(th), "r--", lw=1, label=f"clearance {c:.2f} mm")
-    ax.set(xlabel="x [mm]", ylabel="y [mm]", aspect="equal", title=f"orbit, {tag}")
-    ax.legend(fontsize=7)
-    p1 = out / f"orbit_{tag}.png"
-    fig.savefig(p1, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.semilogy(ds.time, np.maximum(ds.normal_force_peak, 1.0), lw=0.6)
-    C = res.config.auxiliary_bearing.rated_dynamic_load_N
-    ax.axhline(C, color="r", ls="--", lw=1, label=f"rated dynamic load C = {C / 1e3:.1f} kN")
-    ax.set(xlabel="time [s]", ylabel="normal force [N]", title=f"normal force, {tag}")
-    ax.legend(fontsize=7)
-    p2 = out / f"normal_force_{tag}.png"
-    fig.savefig(p2, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    return [p1, p2]
+def _save(ax, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    ax.figure.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(ax.figure)
+    return path
 
 
 def main(out_dir: str = "demo-output") -> int:
@@ -62,23 +42,29 @@ def main(out_dir: str = "demo-output") -> int:
               f"alpha' = {r['contact_angle_deg']:6.2f} deg   T = {r['torque_Nm']:7.3f} N m")
     (out / "bearing.json").write_text(json.dumps(table, indent=2) + "\n")
     written = [out / "bearing.json"]
+    results = []
     for ctf in (0.1, 2.0):
         tag = f"ctf{ctf:g}"
         res = simulate(cfg.with_overrides({"auxiliary_bearing.friction_torque_coefficient": ctf}),
                        progress=True)
+        results.append(res)
         s = res.summary
-        print(f"\nc_Tf = {ctf:g}: {s['termination']} at {s['t_end_s']:.2f} s, "
-              f"max F_n = {s['max_normal_force_N'] / 1e3:.1f} kN, "
+        print(f"\nc_Tf = {ctf:g}: {s['termination']} at {s['t_end_s']:.2f} s, whirl "
+              f"{s['whirl_direction']}, T_t = {s['transition_time_s']:.3f} s, "
+              f"max F_n = {s['max_normal_force_N'] / 1e3:.1f} kN "
+              f"({s['max_normal_force_over_C']:.2f} C), "
               f"max delta_r = {s['max_radial_deflection_m'] * 1e3:.3f} mm, "
-              f"final spin = {s['final_spin_speed_rad_s']:.1f} rad/s, "
-              f"ring = {s['final_inner_ring_speed_rad_s']:.1f} rad/s, "
               f"wall = {s['wall_time_s']:.2f} s")
-        p = out / f"summary_{tag}.json"
-        p.write_text(summary_json(s) + "\n")
-        written += [p, *_figures(res, out, tag)]
+        written.append(save_result(res, out / f"run_{tag}.nc", command="make demo"))
+        for kind, fn in PLOT_KINDS.items():
+            written.append(_save(fn(res), out / f"{kind}_{tag}.png"))
+    written.append(_save(plot_whirl_vs_ctf(results), out / "whirl_vs_ctf.png"))
+    written.append(_save(plot_max_force_vs_ctf(results), out / "max_force_vs_ctf.png"))
+    written.append(write_report(results, out / "report.html"))
     print("\nwritten:")
     for p in written:
         print("  ", p)
+    print(f"\nopen {out / 'report.html'} in a browser for the drop report")
     return 0
 
 

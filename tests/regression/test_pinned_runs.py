@@ -39,9 +39,8 @@ def test_summary_converges_when_rtol_is_divided_by_ten():
 
 
 @pytest.mark.parametrize(("ctf", "termination"), [(0.1, "completed"), (2.0, "backward_whirl")])
-def test_full_paper_cases_finish_with_the_physical_termination(ctf, termination):
-    res = rd.simulate(rd.load_preset("sun2021").with_overrides(
-        {"auxiliary_bearing.friction_torque_coefficient": ctf}))
+def test_full_paper_cases_finish_with_the_physical_termination(paper_runs, ctf, termination):
+    res = paper_runs[ctf]
     assert res.termination == termination
     assert res.stats["t_reached_s"] == pytest.approx(20.0 if ctf < 1 else 0.5)
     for name in res.dataset.data_vars:
@@ -56,3 +55,27 @@ def test_full_paper_cases_finish_with_the_physical_termination(ctf, termination)
     else:
         assert s["max_normal_force_N"] > 800e3
         assert s["max_radial_deflection_m"] > 0.3e-3
+
+
+def test_paper_cases_classified(paper_runs):
+    """c_Tf = 0.1: forward with a finite transition time; c_Tf = 2: backward, stopped at 0.5 s."""
+    fwd = paper_runs[0.1].summary
+    assert fwd["whirl_direction"] == "forward"
+    assert 0.0 < fwd["transition_time_s"] < 1.0
+    assert fwd["transition_time_sliding_s"] == pytest.approx(fwd["transition_time_s"], abs=0.05)
+    assert fwd["whirl_speed_steady_mean_rad_s"] == pytest.approx(521.0, rel=0.01)
+    f0, f1, f2 = fwd["max_normal_force_by_window_N"]
+    assert f0 > 10 * f1 and f1 == pytest.approx(480, rel=0.05) and f2 == pytest.approx(480, rel=0.05)
+    assert not fwd["exceeds_rated_dynamic_load"]
+    assert fwd["force_windows_s"] == [[0.0, 0.5], [0.5, 5.0], [5.0, 20.0]]
+    bwd = paper_runs[2.0].summary
+    assert bwd["whirl_direction"] == "backward" and bwd["termination"] == "backward_whirl"
+    assert bwd["t_end_s"] == pytest.approx(0.5)
+    assert np.isnan(bwd["transition_time_s"]) and np.isnan(bwd["whirl_speed_steady_mean_rad_s"])
+    assert bwd["whirl_speed_final_rad_s"] < -2 * 523.6
+    assert bwd["max_normal_force_by_window_N"][0] > 800e3
+    assert np.all(np.isnan(bwd["max_normal_force_by_window_N"][1:]))
+    assert bwd["exceeds_rated_dynamic_load"] and bwd["exceeds_rated_static_load"]
+    # Paper claim 6: fewer bounces and a higher steady axial position for c_Tf = 2.
+    assert bwd["n_axial_bounces"] < fwd["n_axial_bounces"]
+    assert bwd["steady_axial_position_m"] > fwd["steady_axial_position_m"]

@@ -60,11 +60,14 @@ def test_simulate_writes_a_run_file_that_reads_back(tmp_path):
     back = rd.load_result(out)
     assert back.termination == "backward_whirl"
     saved = json.loads(sj.read_text())
+
+    def nan_as_none(v):
+        if isinstance(v, list):
+            return [nan_as_none(x) for x in v]
+        return None if isinstance(v, float) and np.isnan(v) else v
+
     for k, v in back.summary.items():
-        if isinstance(v, float) and np.isnan(v):
-            assert saved[k] is None
-        else:
-            assert saved[k] == v, k
+        assert saved[k] == nan_as_none(v), k
     assert back.config.auxiliary_bearing.friction_torque_coefficient == 2.0
     assert [p.name for p in out.parent.iterdir()] == ["ctf2.nc"]  # no temporary left
 

@@ -18,6 +18,9 @@ def short_result():
 
 
 def _same(a, b) -> bool:
+    """Equal, bit for bit, with NaN equal to NaN (also inside lists)."""
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
     if isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b):
         return True
     return type(a) is type(b) and a == b

@@ -1,10 +1,11 @@
-"""Command-line interface: ``rotordrop bearing | params | simulate``."""
+"""Command-line interface: ``rotordrop bearing | params | simulate | plot | report``."""
 
 from __future__ import annotations
 
 import sys
 
-from . import bearing as _bearing  # noqa: F401  (registers the command)
+from . import analysis as _analysis  # noqa: F401  (registers the commands)
+from . import bearing as _bearing  # noqa: F401
 from . import params as _params  # noqa: F401
 from . import simulate as _simulate  # noqa: F401
 from ._app import EXIT_NUMERICAL, app, state

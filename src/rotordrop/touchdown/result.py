@@ -114,6 +114,8 @@ def summary_json(summary: dict[str, Any]) -> str:
     def conv(v: Any) -> Any:
         if isinstance(v, float) and not np.isfinite(v):
             return None
+        if isinstance(v, (list, tuple)):
+            return [conv(x) for x in v]
         return v
 
     return json.dumps({k: conv(v) for k, v in summary.items()}, indent=2, sort_keys=True)

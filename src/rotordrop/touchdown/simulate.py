@@ -105,4 +105,8 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     )
     res = Result.from_run(cfg, ds, termination, stats, t, y, wall)
     res.stats["integration_wall_time_s"] = t_kernel
+    if k > 1:
+        from ..analysis.metrics import touchdown_metrics
+
+        res.summary.update(touchdown_metrics(ds, cfg, termination, res.stats))
     return res

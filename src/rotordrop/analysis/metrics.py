@@ -1,0 +1,135 @@
+"""The paper's touchdown metrics for one run, computed on its dataset (model.md §9).
+
+Windowed maxima use the peak-hold channels, which keep the largest value over every accepted
+step between two output samples, so a short impact is never lost to the 10 kHz resampling.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..config import Config
+from .whirl import (
+    classify_whirl,
+    filtered_whirl_speed,
+    transition_time_paper,
+    transition_time_sliding,
+)
+
+NAN = float("nan")
+
+
+def whirl_filter_length_s(cfg: Config) -> float:
+    w = cfg.analysis.whirl_filter_s
+    return 2.0 * math.pi / cfg.initial_state.spin_speed_rad_s if w is None else w
+
+
+def windowed_maxima(t: np.ndarray, peak: np.ndarray, windows, t_end: float) -> list[float]:
+    """max of a peak-hold channel per [start, end) window; NaN where the run did not reach.
+
+    Sample k holds the peak over (t[k−1], t[k]], so it belongs to the window containing that
+    interval; the last window is closed at its end.
+    """
+    out = []
+    for a, b in windows:
+        if a >= t_end:
+            out.append(NAN)
+            continue
+        sel = (t > a) & (t <= b) if a > 0.0 else (t <= b)
+        out.append(float(peak[sel].max()) if np.any(sel) else NAN)
+    return out
+
+
+def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
+                      stats: dict[str, float]) -> dict[str, Any]:
+    """Metrics that other parts rely on (keys documented in the analysis issue), flat and
+    JSON-ready; NaN where a metric does not exist for this run."""
+    a = cfg.analysis
+    t = ds["time"].values
+    t_end = float(stats.get("t_reached_s", t[-1] if t.size else 0.0))
+    w = filtered_whirl_speed(t, ds["whirl_angle"].values, whirl_filter_length_s(cfg))
+    had_contact = bool(np.isfinite(stats.get("first_radial_contact_s", NAN)))
+    direction = classify_whirl(
+        t, w, ds["inner_ring_speed"].values, ds["spin_speed"].values,
+        had_contact=had_contact,
+        stopped_on_backward_whirl=termination == "backward_whirl",
+        end_window_s=a.final_window_s,
+        ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
+        irregular_fluctuation=a.irregular_fluctuation,
+    )
+    end = t >= t[-1] - a.final_window_s - 1e-12
+    steady_speed = float(np.mean(w[end]))
+    t0 = stats.get("first_radial_contact_s", NAN)
+    after = t >= t0 if had_contact else np.zeros_like(t, dtype=bool)
+    tt = tt_s = NAN
+    if direction == "forward":
+        tt = transition_time_paper(t[after], w[after], steady_speed, a.transition_tolerance)
+        tt_s = transition_time_sliding(t[after], w[after], a.transition_window_s,
+                                       a.transition_tolerance)
+    steady = t >= tt if np.isfinite(tt) else np.zeros_like(t, dtype=bool)
+
+    def stats3(sel: np.ndarray) -> tuple[float, float, float]:
+        if not np.any(sel):
+            return NAN, NAN, NAN
+        return float(np.mean(w[sel])), float(np.min(w[sel])), float(np.max(w[sel]))
+
+    all_mean, all_min, all_max = stats3(after)
+    st_mean, st_min, st_max = stats3(steady)
+    windows = [list(map(float, win)) for win in a.force_windows_s]
+    fn_win = windowed_maxima(t, ds["normal_force_peak"].values, windows, t_end)
+    ff_win = windowed_maxima(t, ds["tangential_friction_peak"].values, windows, t_end)
+    fz_win = windowed_maxima(t, ds["axial_force_peak"].values, windows, t_end)
+    C = float(cfg.auxiliary_bearing.rated_dynamic_load_N)
+    C0 = float(cfg.auxiliary_bearing.rated_static_load_N)
+    fn_max = float(max(stats.get("max_normal_force_N", 0.0),
+                       ds["normal_force_peak"].values.max(initial=0.0)))
+    n_ax = int(stats.get("n_axial_contacts", 0))
+    bearing = cfg.auxiliary_bearing.bearing()
+    q_valid = getattr(bearing, "row", bearing).validity_ball_load_N
+    out: dict[str, Any] = {
+        "whirl_direction": direction,
+        "whirl_filter_s": whirl_filter_length_s(cfg),
+        "transition_time_s": tt,
+        "transition_time_sliding_s": tt_s,
+        "whirl_speed_all_mean_rad_s": all_mean,
+        "whirl_speed_all_min_rad_s": all_min,
+        "whirl_speed_all_max_rad_s": all_max,
+        "whirl_speed_steady_mean_rad_s": st_mean,
+        "whirl_speed_steady_min_rad_s": st_min,
+        "whirl_speed_steady_max_rad_s": st_max,
+        "whirl_speed_final_rad_s": steady_speed,
+        "force_windows_s": windows,
+        "max_normal_force_by_window_N": fn_win,
+        "max_tangential_force_by_window_N": ff_win,
+        "max_axial_force_by_window_N": fz_win,
+        "rated_dynamic_load_N": float(C),
+        "rated_static_load_N": float(C0),
+        "max_normal_force_over_C": fn_max / C,
+        "max_normal_force_over_C0": fn_max / C0,
+        "max_normal_force_over_C_by_window": [f / C for f in fn_win],
+        "exceeds_rated_dynamic_load": bool(fn_max > C),
+        "exceeds_rated_static_load": bool(fn_max > C0),
+        "max_ball_load_N": float(ds["max_ball_load_peak"].values.max(initial=0.0)),
+        "validity_ball_load_N": float(q_valid),
+        "max_radial_deflection_m": float(ds["radial_deflection_peak"].values.max(initial=0.0)),
+        "final_radial_deflection_m": float(ds["radial_deflection_peak"].values[end].max(initial=0.0)),
+        "max_axial_deflection_m": float(ds["axial_deflection"].values.max(initial=0.0)),
+        "n_axial_bounces": max(n_ax - 1, 0),
+        "steady_axial_position_m": float(np.mean(ds["z"].values[end])),
+    }
+    for path in ("cylinder_friction", "axial_friction", "face_friction", "ring_friction", "damping"):
+        out[f"energy_{path}_J"] = float(ds[f"energy_{path}"].values[-1])
+    out["unbalance_work_J"] = float(ds["work_unbalance"].values[-1])
+    return out
+
+
+def ensure_metrics(result):
+    """The result with the analysis metrics in its summary (runs saved before they existed)."""
+    if "whirl_direction" not in result.summary:
+        result.summary.update(touchdown_metrics(result.dataset, result.config, result.termination,
+                                                result.stats))
+    return result

@@ -1,0 +1,209 @@
+"""The drop report: one self-contained HTML file (figures embedded) a reviewer can open offline."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import math
+from collections.abc import Sequence
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from .._version import __version__
+
+_CSS = """
+body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
+table{border-collapse:collapse;font-size:.85em;margin:.5em 0}
+td,th{border:1px solid #ddd;padding:.2em .5em;text-align:left;vertical-align:top}
+th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}
+.pass{background:#e5f5e5}.fail{background:#fbe3e3;font-weight:bold}
+figure{margin:1em 0}figure img{max-width:100%;border:1px solid #eee}
+.meta{color:#666;font-size:.85em}
+"""
+
+# Sets data-rendered on <body> once every figure has decoded, so a headless browser (and a
+# reader) can tell a complete page from a broken one.
+_CHECK = """
+<script>
+window.addEventListener('load', function () {
+  var imgs = Array.prototype.slice.call(document.images);
+  var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; }).length;
+  document.body.setAttribute('data-rendered',
+    ok + '/' + imgs.length + ' figures, ' + document.querySelectorAll('table').length + ' tables');
+});
+</script>
+"""
+
+
+def figure_png(ax_or_fig, dpi: int = 110) -> str:
+    """A figure as a base64 data URI (PNG), closing it."""
+    import matplotlib.pyplot as plt
+
+    fig = getattr(ax_or_fig, "figure", ax_or_fig)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return "—" if math.isnan(v) else f"{v:.5g}"
+    if isinstance(v, (list, tuple)):
+        return ", ".join(_fmt(x) for x in v)
+    return str(v)
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[Any]], classes=None) -> str:
+    out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>"]
+    for i, row in enumerate(rows):
+        cls = f' class="{classes[i]}"' if classes and classes[i] else ""
+        cells = "".join(
+            f'<td class="num">{html.escape(_fmt(c))}</td>' if isinstance(c, (int, float))
+            and not isinstance(c, bool) else f"<td>{html.escape(_fmt(c))}</td>" for c in row)
+        out.append(f"<tr{cls}>{cells}</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def _figure(uri: str, caption: str) -> str:
+    return (f'<figure><img src="{uri}" alt="{html.escape(caption)}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def rated_load_rows(result) -> tuple[list[list[Any]], list[str]]:
+    """Pass/fail of each window's maximum normal force against C and C0."""
+    s = result.summary
+    C, C0 = s["rated_dynamic_load_N"], s["rated_static_load_N"]
+    rows, classes = [], []
+    for (a, b), f in zip(s["force_windows_s"], s["max_normal_force_by_window_N"], strict=True):
+        if math.isnan(f):
+            rows.append([f"{a:g}–{b:g} s", f, "", "", "not reached"])
+            classes.append("")
+            continue
+        ok = f <= C and f <= C0
+        rows.append([f"{a:g}–{b:g} s", f, f / C, f / C0,
+                     "pass" if ok else ("exceeds C" + (" and C0" if f > C0 else ""))])
+        classes.append("pass" if ok else "fail")
+    return rows, classes
+
+
+def _run_section(result, source: str, level: int) -> list[str]:
+    from ..cli.params import parameter_rows
+    from ..runfile import case_provenance
+    from .plots import plot_axial, plot_normal_force, plot_orbit, plot_whirl
+
+    cfg, s = result.config, result.summary
+    h, h2 = f"h{level}", f"h{level + 1}"
+    rated_rows, rated_cls = rated_load_rows(result)
+    verdict = "stays within" if not s["exceeds_rated_dynamic_load"] else "<b>exceeds</b>"
+    head = [
+        ["termination", result.termination],
+        ["whirl direction", s["whirl_direction"]],
+        ["transition time T_t (paper rule / sliding window)",
+         f"{_fmt(s['transition_time_s'])} s / {_fmt(s['transition_time_sliding_s'])} s"],
+        ["max normal force", f"{_fmt(s['max_normal_force_N'])} N ({_fmt(s['max_normal_force_over_C'])} C)"],
+        ["rated dynamic load C / static C0",
+         f"{_fmt(s['rated_dynamic_load_N'])} N / {_fmt(s['rated_static_load_N'])} N"
+         + (" (ISO estimates)" if cfg.auxiliary_bearing.dynamic_load_rating_N is None else "")],
+        ["max AB radial deflection", f"{_fmt(s['max_radial_deflection_m'] * 1e3)} mm"],
+        ["largest ball load / validity load (4.2 GPa)",
+         f"{_fmt(s['max_ball_load_N'])} N / {_fmt(s['validity_ball_load_N'])} N"
+         + (" — outside the bearing model's range" if s["max_ball_load_N"] > s["validity_ball_load_N"]
+            else "")],
+        ["time outside the bearing model's range",
+         f"{_fmt(100 * s['validity_violation_time_fraction'])} %"],
+        ["simulated time", f"{_fmt(s['t_end_s'])} s"],
+    ]
+    tag = f"c_Tf = {cfg.auxiliary_bearing.friction_torque_coefficient:g}"
+    case_rows = [[r["key"], r["value"], r["unit"], r["kind"], r["source"]]
+                 for r in parameter_rows(cfg, case_provenance(cfg))]
+    return [
+        f"<{h}>{html.escape(cfg.parameter_set)}, {html.escape(tag)}</{h}>",
+        f'<p class="meta">{html.escape(source)}</p>' if source else "",
+        f"<p>The maximum normal force {verdict} the auxiliary bearing's rated dynamic "
+        f"load; the whirl is <b>{html.escape(s['whirl_direction'])}</b>.</p>",
+        _table(["quantity", "value"], head),
+        f"<{h2}>Normal force against the rated loads</{h2}>",
+        _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rated_rows, rated_cls),
+        f"<{h2}>Figures</{h2}>",
+        _figure(figure_png(plot_orbit(result)),
+                f"{tag}: orbit against the clearance circle (cf. paper Fig 4)"),
+        _figure(figure_png(plot_normal_force(result)),
+                f"{tag}: normal force with the rated loads and the force windows (cf. paper Fig 5)"),
+        _figure(figure_png(plot_axial(result)), f"{tag}: axial motion, first 0.05 s (cf. paper Fig 7)"),
+        _figure(figure_png(plot_whirl(result)), f"{tag}: whirl, spin and inner-ring speeds"),
+        f"<{h2}>Metrics</{h2}>", _table(["metric", "value"], [[k, v] for k, v in s.items()]),
+        f"<{h2}>Case and provenance</{h2}>",
+        _table(["key", "value", "unit", "provenance", "source"], case_rows),
+        f"<{h2}>Solver statistics</{h2}>",
+        _table(["statistic", "value"], [[k, v] for k, v in result.stats.items()]),
+    ]
+
+
+COMPARE_KEYS = (
+    "termination", "whirl_direction", "transition_time_s", "whirl_speed_all_mean_rad_s",
+    "whirl_speed_steady_mean_rad_s", "max_normal_force_N", "max_normal_force_over_C",
+    "exceeds_rated_dynamic_load", "max_radial_deflection_m", "n_axial_bounces",
+    "steady_axial_position_m", "t_end_s",
+)
+
+
+def report_html(results: Sequence[Any], sources: Sequence[str] | None = None,
+                title: str | None = None) -> str:
+    """The report of one or more runs as HTML text (a comparison table first when several)."""
+    from .metrics import ensure_metrics
+
+    results = [ensure_metrics(r) for r in results]
+    sources = list(sources or [""] * len(results))
+    if title is None:
+        r0 = results[0]
+        title = (f"rotordrop drop report: {r0.config.parameter_set}, c_Tf = "
+                 + ", ".join(f"{r.config.auxiliary_bearing.friction_torque_coefficient:g}"
+                             for r in results))
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    body = [f"<h1>{html.escape(title)}</h1>",
+            f'<p class="meta">rotordrop {__version__} · generated {now}</p>']
+    if len(results) > 1:
+        header = ["metric"] + [f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}"
+                               for r in results]
+        rows = [[k] + [r.summary.get(k, float("nan")) for r in results] for k in COMPARE_KEYS]
+        body += ["<h2>Comparison</h2>", _table(header, rows)]
+        for r, src in zip(results, sources, strict=True):
+            body += _run_section(r, src, 2)
+    else:
+        body += _run_section(results[0], sources[0], 2)
+    return _page(title, body)
+
+
+def run_report_html(result, source: str = "") -> str:
+    """The report of one run as HTML text."""
+    return report_html([result], [source])
+
+
+def _page(title: str, body: list[str]) -> str:
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>\n<body>\n"
+            + "\n".join(body) + _CHECK + "\n</body></html>\n")
+
+
+def write_report(runs, out: str | Path) -> Path:
+    """Write the HTML report of one run or several (Results or run-file paths) atomically."""
+    from ..runfile import atomic_write, load_result
+
+    items = runs if isinstance(runs, (list, tuple)) else [runs]
+    results, sources = [], []
+    for item in items:
+        if isinstance(item, (str, Path)):
+            results.append(load_result(item))
+            sources.append(str(item))
+        else:
+            results.append(item)
+            sources.append("")
+    text = report_html(results, sources)
+    return atomic_write(Path(out), lambda tmp: tmp.write_text(text, encoding="utf-8"))

@@ -1,0 +1,52 @@
+"""Summaries as table rows: one row per run, list metrics spread over indexed columns.
+
+The same flattening serves the study figures here and the sweep's ``summary.parquet``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import pandas as pd
+
+# Metrics that are lists of per-window values; their windows go to the table's metadata.
+WINDOWED_KEYS = (
+    "max_normal_force_by_window_N",
+    "max_tangential_force_by_window_N",
+    "max_axial_force_by_window_N",
+    "max_normal_force_over_C_by_window",
+)
+
+
+def summary_row(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """Flat scalar row of a summary: ``key[i]`` for list entries; ``force_windows_s`` dropped."""
+    row: dict[str, Any] = {}
+    for k, v in summary.items():
+        if k == "force_windows_s":
+            continue
+        if isinstance(v, (list, tuple)):
+            for i, x in enumerate(v):
+                row[f"{k}[{i}]"] = x
+        else:
+            row[k] = v
+    return row
+
+
+def study_frame(runs: Any) -> pd.DataFrame:
+    """A DataFrame with a ``c_Tf`` column and every summary metric, from Results or a table."""
+    if isinstance(runs, pd.DataFrame):
+        df = runs.copy()
+        if "c_Tf" not in df and "auxiliary_bearing.friction_torque_coefficient" in df:
+            df["c_Tf"] = df["auxiliary_bearing.friction_torque_coefficient"]
+        return df
+    rows = []
+    windows = None
+    for r in runs:
+        row = summary_row(r.summary)
+        row["c_Tf"] = r.config.auxiliary_bearing.friction_torque_coefficient
+        rows.append(row)
+        windows = windows or r.summary.get("force_windows_s")
+    df = pd.DataFrame(rows)
+    df.attrs["force_windows_s"] = windows or []
+    return df

@@ -1,0 +1,78 @@
+"""``rotordrop plot`` and ``rotordrop report``: figures and the drop report of a run file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ._app import app, fail
+
+_FORMATS = (".png", ".pdf", ".svg")
+
+
+def _load(path: Path):
+    from ..runfile import load_result
+
+    if not path.exists():
+        fail(f"RUN = {str(path)!r}: no such file")
+    try:
+        return load_result(path)
+    except (OSError, ValueError) as exc:
+        fail(f"RUN = {str(path)!r}: {exc}")
+
+
+@app.command()
+def plot(
+    run: Annotated[Path, typer.Argument(help="run file (.nc)")],
+    kind: Annotated[str, typer.Option(help="orbit | normal-force | axial | whirl")] = "orbit",
+    window: Annotated[tuple[float, float] | None, typer.Option(
+        help="time window T0 T1 in s", show_default=False)] = None,
+    output: Annotated[Path, typer.Option("-o", "--output", help="figure file: .png, .pdf or .svg")] = Path(
+        "figure.png"),
+    dpi: Annotated[int, typer.Option(min=30, max=1200)] = 150,
+) -> None:
+    """Draw one figure of a run (the paper's Figs 4, 5, 7 and the whirl history)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..analysis.plots import PLOT_KINDS
+    from ..runfile import atomic_write
+
+    if kind not in PLOT_KINDS:
+        fail(f"--kind = {kind!r}: allowed: {', '.join(PLOT_KINDS)}")
+    if output.suffix.lower() not in _FORMATS:
+        fail(f"--output = {str(output)!r}: the suffix must be one of {', '.join(_FORMATS)}")
+    if window is not None and not (0.0 <= window[0] < window[1]):
+        fail(f"--window = {window}: need 0 <= T0 < T1")
+    res = _load(run)
+    ax = PLOT_KINDS[kind](res, window=window)
+    fmt = output.suffix.lower().lstrip(".")
+    atomic_write(output, lambda tmp: ax.figure.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight"))
+    typer.echo(f"wrote {output}")
+
+
+@app.command()
+def report(
+    source: Annotated[Path, typer.Argument(help="run file (.nc) or sweep folder")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="HTML file")] = Path("report.html"),
+) -> None:
+    """One self-contained HTML report (figures embedded) of a run or a sweep."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..analysis.report import run_report_html
+    from ..runfile import atomic_write
+
+    if source.is_dir():
+        from ..sweep.report import sweep_report_html
+
+        try:
+            text = sweep_report_html(source)
+        except (OSError, ValueError) as exc:
+            fail(f"SOURCE = {str(source)!r}: {exc}")
+    else:
+        text = run_report_html(_load(source), str(source))
+    atomic_write(output, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+    typer.echo(f"wrote {output}")

@@ -1,0 +1,120 @@
+"""Figures, `rotordrop plot`, `rotordrop report`, and the report rendered in headless Chromium."""
+
+import re
+import shutil
+import subprocess
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.axes import Axes
+from typer.testing import CliRunner
+
+import rotordrop as rd
+from rotordrop.analysis.plots import PLOT_KINDS, plot_max_force_vs_ctf, plot_whirl_vs_ctf
+from rotordrop.analysis.report import write_report
+from rotordrop.cli import app
+
+runner = CliRunner()
+MAGIC = {".png": b"\x89PNG", ".pdf": b"%PDF", ".svg": b"<?xml"}
+
+
+@pytest.fixture(scope="module")
+def run_files(paper_runs, tmp_path_factory):
+    d = tmp_path_factory.mktemp("runs")
+    return {ctf: rd.save_result(r, d / f"ctf{ctf:g}.nc") for ctf, r in paper_runs.items()}
+
+
+@pytest.mark.parametrize("kind", sorted(PLOT_KINDS))
+def test_plot_functions_draw_on_given_axes(paper_runs, kind):
+    fig, ax = plt.subplots()
+    out = PLOT_KINDS[kind](paper_runs[0.1], ax=ax)
+    assert out is ax and isinstance(out, Axes)
+    assert len(ax.lines) >= 2  # data plus a reference line
+    plt.close(fig)
+
+
+def test_orbit_shows_the_clearance_circle(paper_runs):
+    ax = PLOT_KINDS["orbit"](paper_runs[0.1])
+    circle = next(ln for ln in ax.lines if "clearance" in ln.get_label())
+    r = np.hypot(circle.get_xdata(), circle.get_ydata())
+    assert np.allclose(r, 0.19, rtol=1e-9)
+    plt.close(ax.figure)
+
+
+def test_study_figures(paper_runs):
+    runs = list(paper_runs.values())
+    ax = plot_whirl_vs_ctf(runs)
+    mean_line = ax.lines[0]
+    assert list(mean_line.get_xdata()) == [0.1, 2.0]
+    assert mean_line.get_ydata()[1] < 0 < mean_line.get_ydata()[0]
+    plt.close(ax.figure)
+    ax = plot_max_force_vs_ctf(runs)
+    first = ax.lines[0]
+    assert first.get_ydata()[1] > 800e3
+    assert any("C =" in ln.get_label() for ln in ax.lines)
+    plt.close(ax.figure)
+
+
+@pytest.mark.parametrize("suffix", [".png", ".pdf", ".svg"])
+def test_plot_command_writes_each_format(run_files, tmp_path, suffix):
+    out = tmp_path / f"fig{suffix}"
+    r = runner.invoke(app, ["plot", str(run_files[0.1]), "--kind", "normal-force", "--window", "0",
+                            "0.5", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes()[:5].startswith(MAGIC[suffix])
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--kind", "spectrum"], "--kind"),
+    (["-o", "fig.jpg"], "--output"),
+    (["--window", "0.5", "0.1"], "--window"),
+])
+def test_plot_command_rejects_bad_options(run_files, tmp_path, args, fragment):
+    args = [a if a != "fig.jpg" else str(tmp_path / a) for a in args]
+    r = runner.invoke(app, ["plot", str(run_files[0.1]), *args])
+    assert r.exit_code == 2 and fragment in r.output
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_report_command_and_content(run_files, tmp_path):
+    out = tmp_path / "r.html"
+    r = runner.invoke(app, ["report", str(run_files[2.0]), "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    text = out.read_text()
+    assert rd.__version__ in text and "backward" in text
+    assert text.count("data:image/png;base64,") == 4
+    assert "exceeds C and C0" in text and "outside the bearing model" in text
+    assert "geometry.radial_clearance_m" in text and "paper" in text  # case and provenance
+    assert not re.search(r"""(src|href)=["']https?://""", text)  # nothing fetched from a network
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no Chromium installed (CI installs Debian's "
+                    "chromium; locally: apt-get install chromium)")
+@pytest.mark.parametrize("ctf", [0.1, 2.0])
+def test_report_renders_in_headless_chromium(paper_runs, tmp_path, ctf):
+    html = write_report(paper_runs[ctf], tmp_path / "report.html")
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+             "--allow-file-access-from-files", f"--user-data-dir={tmp_path / 'profile'}"]
+    dom = subprocess.run([_chromium(), *flags, "--dump-dom", html.as_uri()], capture_output=True,
+                         text=True, timeout=120).stdout
+    m = re.search(r'data-rendered="(\d+)/(\d+) figures, (\d+) tables"', dom)
+    assert m, dom[:500]
+    assert m.group(1) == m.group(2) == "4" and int(m.group(3)) >= 4
+    shot = tmp_path / "shot.png"
+    subprocess.run([_chromium(), *flags, f"--screenshot={shot}", "--window-size=1200,1600",
+                    html.as_uri()], capture_output=True, timeout=120)
+    img = plt.imread(shot)
+    assert img.shape[0] == 1600 and img.shape[1] == 1200
+    assert img[..., :3].std() > 0.05  # not a blank page
