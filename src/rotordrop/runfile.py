@@ -88,7 +88,7 @@ def run_attributes(result: Result, command: str | None = None) -> dict[str, str]
 def _encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     enc: dict[str, dict[str, Any]] = {}
     for name, var in ds.variables.items():
-        e: dict[str, Any] = {"zlib": True, "complevel": 4, "shuffle": True}
+        e: dict[str, Any] = {"zlib": True, "complevel": 1, "shuffle": True}  # ~level 4 size, faster
         if var.dtype.kind == "f":
             e["_FillValue"] = None  # no fill value: every stored number is a real sample
         enc[name] = e

@@ -189,3 +189,30 @@ def test_sigint_leaves_no_run_file(tmp_path):
     assert proc.returncode == 130, seen + err
     assert "interrupted" in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--grid", f"{CTF}=0.1:2"], CTF),
+    (["--random", "rotor.unbalance_phase_rad=beta:1:2"], "uniform:LOW:HIGH"),
+    (["--grid", "rotor.mas_kg=1,2"], "rotor.mas_kg"),
+    ([], "at least one --grid"),
+    (["--grid", f"{CTF}=-1,0.1"], CTF),
+])
+def test_sweep_bad_input_exits_2_and_writes_nothing(tmp_path, args, fragment):
+    out = tmp_path / "study"
+    r = invoke("sweep", *args, "-o", out, "--quiet")
+    assert r.exit_code == 2, r.output
+    assert fragment in r.output
+    assert not out.exists()
+
+
+def test_sweep_command_runs_and_reports(tmp_path):
+    out = tmp_path / "study"
+    r = invoke("sweep", "--grid", f"{CTF}=0.1,2", "--set", "stop.t_end_s=0.05", "--serial",
+               "-o", out)
+    assert r.exit_code == 0, r.output
+    assert "2 cases: 2 run" in r.output
+    r = invoke("report", out, "-o", tmp_path / "r.html")
+    assert r.exit_code == 0, r.output
+    text = (tmp_path / "r.html").read_text()
+    assert "rotordrop study report" in text and "data:image/png;base64," in text

@@ -38,6 +38,11 @@ def _window(ds, window):
     return ds.sel(time=slice(float(window[0]), float(window[1])))
 
 
+def _per_ctf(df, how: dict[str, str]):
+    """One value per c_Tf (a random study has many drops per c_Tf): mean, min or max."""
+    return df.groupby("c_Tf", sort=True).agg({k: v for k, v in how.items() if k in df})
+
+
 def plot_orbit(result, ax=None, window: Sequence[float] | None = None,
                windows: Sequence[Sequence[float]] | None = None):
     """AB-plane orbit in mm with the clearance circle (paper Fig 4).
@@ -128,10 +133,12 @@ def plot_whirl_vs_ctf(runs: Any, ax=None):
     """
     ax = _axes(ax)
     df = study_frame(runs).sort_values("c_Tf")
-    ax.plot(df["c_Tf"], df["whirl_speed_all_mean_rad_s"], "o-", ms=4, lw=0.8, label="All (mean)")
-    ax.fill_between(df["c_Tf"], df["whirl_speed_all_min_rad_s"], df["whirl_speed_all_max_rad_s"],
+    agg = _per_ctf(df, {"whirl_speed_all_mean_rad_s": "mean", "whirl_speed_all_min_rad_s": "min",
+                        "whirl_speed_all_max_rad_s": "max", "whirl_speed_steady_mean_rad_s": "mean"})
+    ax.plot(agg.index, agg["whirl_speed_all_mean_rad_s"], "o-", ms=4, lw=0.8, label="All (mean)")
+    ax.fill_between(agg.index, agg["whirl_speed_all_min_rad_s"], agg["whirl_speed_all_max_rad_s"],
                     alpha=0.15, label="All (min–max)")
-    ax.plot(df["c_Tf"], df["whirl_speed_steady_mean_rad_s"], "s--", ms=4, lw=0.8,
+    ax.plot(agg.index, agg["whirl_speed_steady_mean_rad_s"], "s--", ms=4, lw=0.8,
             label="Steady (mean)")
     markers = {"forward": "^", "backward": "v", "irregular": "x", "no_contact": "."}
     for d, m in markers.items():
@@ -152,15 +159,54 @@ def plot_max_force_vs_ctf(runs: Any, ax=None):
     df = study_frame(runs).sort_values("c_Tf")
     cols = sorted(c for c in df.columns if c.startswith("max_normal_force_by_window_N["))
     windows = df.attrs.get("force_windows_s", [])
+    agg = _per_ctf(df, {c: "max" for c in cols})
     for i, col in enumerate(cols):
         lab = f"{windows[i][0]:g}–{windows[i][1]:g} s" if i < len(windows) else col
-        ax.semilogy(df["c_Tf"], df[col], "o-", ms=4, lw=0.8, label=lab)
+        ax.semilogy(agg.index, agg[col], "o-", ms=4, lw=0.8, label=lab)
     if "rated_dynamic_load_N" in df:
         C = float(df["rated_dynamic_load_N"].iloc[0])
         ax.axhline(C, color="C3", ls="--", lw=1.0, label=f"C = {C / 1e3:.1f} kN")
     ax.set(xlabel="friction torque coefficient c_Tf", ylabel="max normal force [N]",
            title="maximum normal force by window against c_Tf")
     ax.legend(fontsize=7)
+    return ax
+
+
+def plot_backward_probability(table: Any, ax=None, confidence: float = 0.95):
+    """Probability of backward whirl against c_Tf with exact binomial intervals (random study)."""
+    from ..sweep.stats import backward_probability
+
+    ax = _axes(ax)
+    df = study_frame(table)
+    p = backward_probability(df, by="c_Tf", confidence=confidence)
+    yerr = np.vstack([p["p_backward"] - p["ci_low"], p["ci_high"] - p["p_backward"]])
+    ax.errorbar(p["c_Tf"], p["p_backward"], yerr=yerr, fmt="o-", ms=4, lw=0.8, capsize=3,
+                label=f"P(backward), {confidence:.0%} Clopper–Pearson")
+    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="probability of backward whirl",
+           ylim=(-0.03, 1.03), title=f"backward whirl probability ({int(p['n'].sum())} valid drops)")
+    ax.legend(fontsize=7)
+    return ax
+
+
+def plot_force_distribution(table: Any, ax=None, window: int = 0):
+    """Distribution of a window's maximum normal force per c_Tf (box plot), with C."""
+    ax = _axes(ax)
+    df = study_frame(table)
+    col = f"max_normal_force_by_window_N[{window}]"
+    groups = [(c, g[col].dropna().values) for c, g in df.groupby("c_Tf", sort=True)]
+    groups = [(c, v) for c, v in groups if v.size]
+    pos = [c for c, _ in groups]
+    width = 0.6 * (min(np.diff(pos)) if len(pos) > 1 else 0.1)
+    ax.boxplot([v for _, v in groups], positions=pos, widths=width, manage_ticks=False)
+    ax.set_yscale("log")
+    if "rated_dynamic_load_N" in df and len(df):
+        C = float(df["rated_dynamic_load_N"].dropna().iloc[0])
+        ax.axhline(C, color="C3", ls="--", lw=1.0, label=f"C = {C / 1e3:.1f} kN")
+        ax.legend(fontsize=7)
+    wins = df.attrs.get("force_windows_s", [])
+    lab = f"{wins[window][0]:g}–{wins[window][1]:g} s" if window < len(wins) else f"window {window}"
+    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="max normal force [N]",
+           title=f"maximum normal force in {lab}, distribution over drops")
     return ax
 
 

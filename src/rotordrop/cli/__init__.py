@@ -1,4 +1,4 @@
-"""Command-line interface: ``rotordrop bearing | params | simulate | plot | report``."""
+"""Command-line interface: ``rotordrop bearing | params | simulate | sweep | plot | report``."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from . import analysis as _analysis  # noqa: F401  (registers the commands)
 from . import bearing as _bearing  # noqa: F401
 from . import params as _params  # noqa: F401
 from . import simulate as _simulate  # noqa: F401
+from . import sweep as _sweep  # noqa: F401
 from ._app import EXIT_NUMERICAL, app, state
 from .bearing import bearing_table
 

@@ -1,0 +1,234 @@
+"""Run a study's cases: serially, on a local process pool (default) or on a Dask cluster.
+
+The parent process owns the record: a case counts as finished once its row file is written,
+so killing the parent at any moment loses only the cases in flight, and ``resume`` recomputes
+none of the finished ones. Run files are written by the worker (on a cluster, into a folder
+all workers share; use ``write_runs=False`` otherwise).
+"""
+
+from __future__ import annotations
+
+import functools
+import multiprocessing as mp
+import os
+import sys
+import time
+from collections import Counter, deque
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from ..config import Config
+from . import store
+from .runner import init_worker, lost_row, run_case, warm
+from .spec import Case, SweepSpec, expand
+
+Row = dict[str, Any]
+
+
+@dataclass
+class SweepResult:
+    """What a study produced: the table (one row per finished case) and the counts."""
+
+    table: pd.DataFrame
+    out_dir: Path | None
+    n_cases: int
+    n_run: int
+    n_skipped: int
+    n_failed: int
+    wall_time_s: float
+
+    def __repr__(self) -> str:
+        return (f"SweepResult({self.n_cases} cases: {self.n_run} run, {self.n_skipped} resumed, "
+                f"{self.n_failed} failed, {self.wall_time_s:.1f} s)")
+
+
+def default_workers() -> int:
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except AttributeError:
+        return max(os.cpu_count() or 1, 1)
+
+
+def _mp_context():
+    # fork is fastest (the parent's compiled kernels are inherited); spawn elsewhere.
+    method = "fork" if sys.platform.startswith("linux") else "spawn"
+    return mp.get_context(method)
+
+
+def _run_serial(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[Row], None]) -> None:
+    for c in cases:
+        on_row(call(c))
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout=5)
+
+
+def _run_pool(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[Row], None],
+              workers: int) -> None:
+    """At most ``workers`` cases in flight, longest first; a case whose worker died is retried
+    once on a fresh pool, then recorded as ``worker_lost``."""
+    pending = deque(cases)
+    attempts: Counter[int] = Counter()
+    ctx = _mp_context()
+    while pending:
+        pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=init_worker)
+        inflight: dict[Any, Case] = {}
+        broken = False
+        clean = False
+        try:
+            while (pending and not broken) or inflight:
+                while pending and not broken and len(inflight) < workers:
+                    c = pending.popleft()
+                    inflight[pool.submit(call, c)] = c
+                done, _ = wait(list(inflight), return_when=FIRST_COMPLETED)
+                for f in done:
+                    c = inflight.pop(f)
+                    try:
+                        row = f.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        attempts[c.index] += 1
+                        if attempts[c.index] >= 2:
+                            on_row(lost_row(c, "its worker process died twice"))
+                        else:
+                            pending.appendleft(c)
+                        continue
+                    on_row(row)
+            clean = True
+        finally:
+            if not clean:
+                _terminate(pool)
+            pool.shutdown(wait=clean, cancel_futures=True)
+
+
+def _run_dask(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[Row], None],
+              client: Any) -> None:
+    from distributed import as_completed
+
+    client.run(warm)
+    futures = {}
+    for c in cases:
+        f = client.submit(call, c, key=f"rotordrop-case-{c.index}-{c.case_id}", pure=False,
+                          retries=1, priority=c.expected_cost)
+        futures[f.key] = (f, c)
+    try:
+        for f in as_completed([f for f, _ in futures.values()]):
+            c = futures[f.key][1]
+            try:
+                row = f.result()
+            except Exception as exc:  # KilledWorker and friends: recorded, the study goes on
+                row = lost_row(c, f"{exc.__class__.__name__}: {exc}")
+            on_row(row)
+    except BaseException:
+        client.cancel([f for f, _ in futures.values()])
+        raise
+
+
+def sweep(
+    cfg: Config,
+    spec: SweepSpec,
+    executor: Any = None,
+    *,
+    out_dir: str | Path | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    write_runs: bool = True,
+    progress: bool = False,
+    runner: Callable[..., Row] = run_case,
+) -> SweepResult:
+    """Run every case of ``spec`` on top of ``cfg``.
+
+    ``executor``: None or ``"local"`` (process pool, one single-threaded worker per core),
+    ``"serial"`` (this process), a ``dask.distributed.Client``, or a scheduler address
+    (``"tcp://host:8786"``). With ``out_dir`` every case is recorded as it finishes
+    (``cases/``), and ``summary.parquet`` is written at the end (also after Ctrl-C);
+    ``resume=True`` skips the cases already recorded there.
+    """
+    t0 = time.perf_counter()
+    cases = expand(cfg, spec)
+    out = Path(out_dir) if out_dir is not None else None
+    done: dict[str, Row] = {}
+    if out is not None:
+        if (out / store.MANIFEST).exists():
+            if not resume:
+                raise ValueError(f"{out} already holds a study; pass resume=True (--resume) to "
+                                 "continue it, or choose another folder")
+            store.check_same_study(out, cfg, spec)
+            done = store.finished_rows(out)
+        (out / "cases").mkdir(parents=True, exist_ok=True)
+        store.remove_stale_temporaries(out)
+        store.write_manifest(out, cfg, spec, cases)
+    todo, seen = [], set(done)
+    for c in sorted(cases, key=lambda c: (-c.expected_cost, c.index)):
+        if c.case_id not in seen:
+            todo.append(c)
+            seen.add(c.case_id)  # a repeated config is computed once
+    n_skipped = len(cases) - len(todo)
+    rows = dict(done)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(todo), unit="case", desc="sweep")
+
+    def on_row(row: Row) -> None:
+        rows[row["case_id"]] = row
+        if out is not None:
+            store.write_row(out, row)
+        if bar is not None:
+            bar.update(1)
+
+    call = functools.partial(runner, out_dir=str(out) if out is not None else None,
+                             write_runs=write_runs and out is not None)
+    try:
+        if executor == "serial" or (executor in (None, "local") and (workers == 1 or len(todo) <= 1)):
+            if todo:
+                warm()
+            _run_serial(todo, call, on_row)
+        elif executor in (None, "local"):
+            warm()  # once in the parent: forked workers inherit the loaded kernels
+            _run_pool(todo, call, on_row, workers or default_workers())
+        else:
+            client, own = _client(executor)
+            try:
+                _run_dask(todo, call, on_row, client)
+            finally:
+                if own:
+                    client.close()
+    finally:
+        if bar is not None:
+            bar.close()
+        table = store.build_table(cases, rows)
+        table.attrs["force_windows_s"] = [list(w) for w in cfg.analysis.force_windows_s]
+        if out is not None:
+            store.write_table(out, table, store.table_metadata(cfg, spec))
+            store.remove_stale_temporaries(out)
+    n_failed = int((table["status"] != "ok").sum()) if len(table) else 0
+    return SweepResult(table, out, len(cases), len(todo), n_skipped, n_failed,
+                       time.perf_counter() - t0)
+
+
+def _client(executor: Any) -> tuple[Any, bool]:
+    if isinstance(executor, str):
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ValueError("a Dask scheduler needs the optional dependency: "
+                             "pip install 'rotordrop[dask]'") from None
+        return Client(executor), True
+    if hasattr(executor, "submit") and hasattr(executor, "run"):
+        return executor, False
+    raise ValueError(f"executor must be None, 'local', 'serial', a dask Client or a scheduler "
+                     f"address, got {executor!r}")

@@ -1,0 +1,60 @@
+"""The report of a study folder: what was run, the c_Tf figures, and for random studies the
+probability of backward whirl and the distribution of the windowed maximum normal force."""
+
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+
+from ..analysis.plots import (
+    plot_backward_probability,
+    plot_force_distribution,
+    plot_max_force_vs_ctf,
+    plot_whirl_vs_ctf,
+)
+from ..analysis.report import _figure, _page, _table, figure_png
+from .stats import CTF, backward_probability
+from .store import load_sweep_table, read_manifest
+
+
+def sweep_report_html(folder: str | Path) -> str:
+    folder = Path(folder)
+    manifest = read_manifest(folder)
+    df = load_sweep_table(folder)
+    spec = manifest["spec"]
+    title = f"rotordrop study report: {manifest['parameter_set']}, {manifest['n_cases']} cases"
+    body = [f"<h1>{html.escape(title)}</h1>",
+            f'<p class="meta">rotordrop {html.escape(manifest["rotordrop_version"])} · study '
+            f"created {html.escape(manifest['created'])} · {html.escape(str(folder))}</p>"]
+    counts = df["whirl_direction"].value_counts().to_dict() if "whirl_direction" in df else {}
+    body.append(_table(["quantity", "value"], [
+        ["cases recorded / planned", f"{len(df)} / {manifest['n_cases']}"],
+        ["grid", json.dumps(spec["grid"])],
+        ["grid mode", spec["mode"]],
+        ["random parameters", json.dumps(spec["random"]) or "none"],
+        ["draws per grid point", spec["n_samples"] if spec["random"] else 1],
+        ["root seed", spec["seed"]],
+        ["whirl outcomes", ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))],
+        ["cases without a valid result", int((df["status"] != "ok").sum()) if len(df) else 0],
+    ]))
+    if CTF in df and df[CTF].nunique() > 1:
+        if spec["random"]:
+            p = backward_probability(df)
+            body += ["<h2>Probability of backward whirl</h2>",
+                     _table(["c_Tf", "valid drops", "backward", "irregular", "invalid", "P(backward)",
+                             "95 % low", "95 % high"], p.values.tolist()),
+                     _figure(figure_png(plot_backward_probability(df)),
+                             "Probability of backward whirl against c_Tf (exact binomial intervals)"),
+                     _figure(figure_png(plot_force_distribution(df, window=0)),
+                             "Distribution of the first-window maximum normal force")]
+        body += ["<h2>Whirl and force against c_Tf</h2>",
+                 _figure(figure_png(plot_whirl_vs_ctf(df)), "Whirl speed All/Steady against c_Tf "
+                         "(cf. paper Fig 3)"),
+                 _figure(figure_png(plot_max_force_vs_ctf(df)), "Windowed maximum normal force "
+                         "against c_Tf with the rated dynamic load (cf. paper Fig 6)")]
+    keys = [c for c in ("case_index", "case_id", *spec["grid"], *spec["random"], "termination",
+                        "whirl_direction", "transition_time_s", "max_normal_force_N",
+                        "max_normal_force_over_C", "status") if c in df]
+    body += ["<h2>Cases</h2>", _table(keys, df[keys].values.tolist())]
+    return _page(title, body)

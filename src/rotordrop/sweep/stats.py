@@ -1,0 +1,39 @@
+"""Study statistics: probability of backward whirl with exact binomial confidence intervals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+CTF = "auxiliary_bearing.friction_torque_coefficient"
+
+
+def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Exact (Clopper & Pearson 1934) interval of a binomial proportion k/n."""
+    from scipy.stats import beta
+
+    if n == 0:
+        return float("nan"), float("nan")
+    a = 1.0 - confidence
+    lo = 0.0 if k == 0 else float(beta.ppf(a / 2, k, n - k + 1))
+    hi = 1.0 if k == n else float(beta.ppf(1 - a / 2, k + 1, n - k))
+    return lo, hi
+
+
+def backward_probability(df: pd.DataFrame, by: str = CTF, confidence: float = 0.95) -> pd.DataFrame:
+    """Per value of ``by``: drops n, backward k, p = k/n and its exact confidence interval.
+
+    Cases that did not produce a valid result (numerical failure, error, lost worker) are
+    left out of n and counted in ``n_invalid``, so they can neither raise nor lower p.
+    """
+    rows = []
+    for value, g in df.groupby(by, sort=True):
+        valid = g[g["status"] == "ok"]
+        n = len(valid)
+        k = int((valid["whirl_direction"] == "backward").sum())
+        lo, hi = clopper_pearson(k, n, confidence)
+        rows.append({by: value, "n": n, "n_backward": k,
+                     "n_irregular": int((valid["whirl_direction"] == "irregular").sum()),
+                     "n_invalid": len(g) - n, "p_backward": k / n if n else np.nan,
+                     "ci_low": lo, "ci_high": hi})
+    return pd.DataFrame(rows)

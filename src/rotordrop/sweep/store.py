@@ -1,0 +1,142 @@
+"""A study's folder: ``sweep.json`` (what was asked), ``cases/`` (one row per finished case,
+plus its run file) and ``summary.parquet`` (one row per case, provenance in its metadata).
+
+Every file is written atomically, so a study killed at any point keeps every finished case,
+and ``--resume`` continues from what is on disk.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from .._version import __version__
+from ..config import Config
+from ..runfile import atomic_write, case_provenance
+from .spec import Case, SweepSpec
+
+MANIFEST = "sweep.json"
+TABLE = "summary.parquet"
+
+
+def _dumps(v: Any) -> str:
+    return json.dumps(v, sort_keys=True, allow_nan=True, default=float)
+
+
+def write_manifest(out: Path, base: Config, spec: SweepSpec, cases: list[Case]) -> None:
+    data = {
+        "rotordrop_version": __version__,
+        "created": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "parameter_set": base.parameter_set,
+        "base_config": json.loads(base.model_dump_json()),
+        "spec": json.loads(spec.model_dump_json()),
+        "n_cases": len(cases),
+        "cases": [{"index": c.index, "case_id": c.case_id, "seed": c.seed, "overrides": c.overrides}
+                  for c in cases],
+    }
+    text = _dumps(data)
+    atomic_write(out / MANIFEST, lambda tmp: tmp.write_text(text))
+
+
+def read_manifest(out: Path) -> dict[str, Any]:
+    p = out / MANIFEST
+    if not p.exists():
+        raise ValueError(f"{out} holds no study ({MANIFEST} is missing)")
+    return json.loads(p.read_text())
+
+
+def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
+    """Refuse to resume a folder that holds a different study."""
+    m = read_manifest(out)
+    if m["base_config"] != json.loads(base.model_dump_json()) or m["spec"] != json.loads(
+            spec.model_dump_json()):
+        raise ValueError(f"{out} holds a different study (its base case or sweep spec differ); "
+                         "use another output folder, or the same case and spec to resume")
+
+
+def remove_stale_temporaries(out: Path) -> None:
+    """Temporary files of writes that a killed process never finished (ours only: '.*.part')."""
+    for p in (out / "cases").glob(".*.part"):
+        p.unlink(missing_ok=True)
+
+
+def row_path(out: Path, case_id: str) -> Path:
+    return out / "cases" / f"{case_id}.json"
+
+
+def write_row(out: Path, row: dict[str, Any]) -> None:
+    text = _dumps(row)
+    atomic_write(row_path(out, row["case_id"]), lambda tmp: tmp.write_text(text))
+
+
+def finished_rows(out: Path) -> dict[str, dict[str, Any]]:
+    """case id → row of every case recorded on disk."""
+    rows = {}
+    for p in sorted((out / "cases").glob("*.json")):
+        try:
+            row = json.loads(p.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue  # not ours, or unreadable: the case is computed again
+        rows[row["case_id"]] = row
+    return rows
+
+
+def table_metadata(base: Config, spec: SweepSpec) -> dict[str, str]:
+    return {
+        "rotordrop_version": __version__,
+        "parameter_set": base.parameter_set,
+        "base_config_json": base.model_dump_json(),
+        "sweep_spec_json": spec.model_dump_json(),
+        "provenance_json": _dumps(case_provenance(base)),
+        "force_windows_s": _dumps([list(w) for w in base.analysis.force_windows_s]),
+    }
+
+
+def build_table(cases: list[Case], rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
+    """One row per case (in index order) for every case with a recorded row."""
+    records = []
+    for c in cases:
+        r = rows.get(c.case_id)
+        if r is None:
+            continue
+        rec = dict(r)
+        rec["case_index"] = c.index  # a repeated config shares its id and its row
+        rec["seed"] = c.seed
+        rec.update(c.overrides)
+        records.append(rec)
+    df = pd.DataFrame.from_records(records)
+    if len(df):
+        df = df.sort_values("case_index").reset_index(drop=True)
+    return df
+
+
+def write_table(out: Path, df: pd.DataFrame, metadata: dict[str, str]) -> Path:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta.update({f"rotordrop.{k}".encode(): v.encode() for k, v in metadata.items()})
+    table = table.replace_schema_metadata(meta)
+    return atomic_write(out / TABLE, lambda tmp: pq.write_table(table, tmp))
+
+
+def load_sweep_table(path: str | Path) -> pd.DataFrame:
+    """``summary.parquet`` of a study (folder or file) with its rotordrop metadata in ``attrs``."""
+    import pyarrow.parquet as pq
+
+    p = Path(path)
+    if p.is_dir():
+        p = p / TABLE
+    table = pq.read_table(p)
+    df = table.to_pandas()
+    meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()
+            if k.startswith(b"rotordrop.")}
+    df.attrs = {k.removeprefix("rotordrop."): v for k, v in meta.items()}
+    if "force_windows_s" in df.attrs:
+        df.attrs["force_windows_s"] = json.loads(df.attrs["force_windows_s"])
+    return df

@@ -1,0 +1,138 @@
+"""Sweeps: identical tables serially, on the local pool and on a Dask LocalCluster; resume after
+SIGKILL of the parent; numerical failures recorded; a killed worker's case retried; Ctrl-C."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from rotordrop.sweep import SweepSpec, load_sweep_table, sweep
+from rotordrop.sweep.runner import TIMING_COLUMNS, run_case
+
+CTF = "auxiliary_bearing.friction_torque_coefficient"
+
+
+@pytest.fixture(scope="module")
+def short(preset):
+    return preset.with_overrides({"stop.t_end_s": 0.05})
+
+
+SPEC = SweepSpec(grid={CTF: "0.1:2:4"}, random={"rotor.unbalance_phase_rad": "uniform:0:6.2832"},
+                 n_samples=2, seed=11)
+
+
+def _comparable(df: pd.DataFrame) -> pd.DataFrame:
+    return df.drop(columns=[c for c in TIMING_COLUMNS if c in df]).reset_index(drop=True)
+
+
+def test_same_table_serial_pool_and_dask(short, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    serial = sweep(short, SPEC, "serial", out_dir=tmp_path / "serial")
+    pool = sweep(short, SPEC, "local", workers=2, out_dir=tmp_path / "pool")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        dask = sweep(short, SPEC, client, out_dir=tmp_path / "dask")
+    assert serial.n_cases == pool.n_cases == dask.n_cases == 8
+    a, b, c = (_comparable(r.table) for r in (serial, pool, dask))
+    pd.testing.assert_frame_equal(a, b)
+    pd.testing.assert_frame_equal(a, c)
+    assert len({w for w in pool.table["worker"]}) == 2  # both local workers took cases
+    on_disk = _comparable(load_sweep_table(tmp_path / "pool"))
+    pd.testing.assert_frame_equal(a, on_disk)
+
+
+def test_table_metadata_and_files(short, tmp_path):
+    res = sweep(short, SweepSpec(grid={CTF: [0.1, 2.0]}), "serial", out_dir=tmp_path / "s")
+    df = load_sweep_table(tmp_path / "s")
+    assert df.attrs["parameter_set"] == "sun2021"
+    assert json.loads(df.attrs["sweep_spec_json"])["grid"][CTF] == [0.1, 2.0]
+    assert df.attrs["force_windows_s"] == [[0.0, 0.5], [0.5, 5.0], [5.0, 20.0]]
+    assert {CTF, "case_id", "seed", "whirl_direction", "max_normal_force_by_window_N[0]"} <= set(df)
+    for cid in res.table["case_id"]:
+        assert (tmp_path / "s" / "cases" / f"{cid}.nc").exists()
+    with pytest.raises(ValueError, match="already holds a study"):
+        sweep(short, SweepSpec(grid={CTF: [0.1, 2.0]}), "serial", out_dir=tmp_path / "s")
+    with pytest.raises(ValueError, match="different study"):
+        sweep(short, SweepSpec(grid={CTF: [0.3]}), "serial", out_dir=tmp_path / "s", resume=True)
+
+
+def test_numerical_failure_is_recorded(short, tmp_path):
+    spec = SweepSpec(grid={"solver.max_steps": [5, 20_000_000]})
+    res = sweep(short, spec, "local", workers=2, out_dir=tmp_path / "f")
+    t = res.table.set_index("solver.max_steps")
+    assert t.loc[5, "termination"] == "max_steps" and t.loc[5, "status"] == "numerical_failure"
+    assert t.loc[20_000_000, "status"] == "ok"
+    assert res.n_failed == 1
+
+
+def killing_runner(case, out_dir, write_runs):
+    """Kills its own worker process the first time it meets case 1."""
+    marker = Path(out_dir) / f"killed-{case.index}"
+    if case.index == 1 and not marker.exists():
+        marker.write_text("x")
+        os.kill(os.getpid(), signal.SIGKILL)
+    return run_case(case, out_dir, write_runs)
+
+
+def test_killed_worker_is_retried(short, tmp_path):
+    spec = SweepSpec(grid={CTF: [0.1, 0.2, 0.3, 2.0]})
+    res = sweep(short, spec, "local", workers=2, out_dir=tmp_path / "k", runner=killing_runner)
+    assert (tmp_path / "k" / "killed-1").exists()
+    assert len(res.table) == 4 and set(res.table["status"]) == {"ok"}
+
+
+def _cli(args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "rotordrop", "sweep", *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _wait_for_rows(folder: Path, n: int, proc, timeout=90):
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if len(list((folder / "cases").glob("*.json"))) >= n:
+            return
+        if proc.poll() is not None:
+            pytest.fail("the sweep ended before it could be interrupted: " + proc.stderr.read())
+        time.sleep(0.05)
+    pytest.fail("no cases finished in time")
+
+
+ARGS = ["--grid", f"{CTF}=0.1:0.9:12", "--set", "stop.t_end_s=0.3", "--workers", "2", "--quiet"]
+
+
+def test_resume_after_sigkill_recomputes_nothing_finished(tmp_path):
+    out = tmp_path / "study"
+    proc = _cli([*ARGS, "-o", str(out)])
+    _wait_for_rows(out, 3, proc)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    time.sleep(0.5)  # the workers die with their parent (PR_SET_PDEATHSIG)
+    before = {p.name: (p.stat().st_mtime_ns, p.read_text()) for p in (out / "cases").glob("*.json")}
+    assert 3 <= len(before) < 12
+    r = subprocess.run([sys.executable, "-m", "rotordrop", "sweep", *ARGS[:-1], "-o", str(out),
+                        "--resume"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert f"{12 - len(before)} run, {len(before)} resumed" in r.stdout
+    after = {p.name: (p.stat().st_mtime_ns, p.read_text()) for p in (out / "cases").glob("*.json")}
+    assert all(after[k] == v for k, v in before.items())  # finished cases untouched
+    assert len(load_sweep_table(out)) == 12
+
+
+def test_ctrl_c_stops_cleanly_and_keeps_finished_cases(tmp_path):
+    out = tmp_path / "study"
+    proc = _cli([*ARGS, "-o", str(out)])
+    _wait_for_rows(out, 2, proc)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "--resume" in err
+    df = load_sweep_table(out)
+    assert 2 <= len(df) <= 12 and set(df["status"]) == {"ok"}
+    assert not list(out.glob("**/*.part"))
