@@ -29,7 +29,7 @@ from rotordrop.touchdown.rhs import evaluate
 def _rhs_loop(n, y, mode, p):
     dy = np.zeros(y.size)
     o = np.zeros(L.N_OBS)
-    w = np.zeros(32)
+    w = np.zeros(L.N_WORK)
     s = 0.0
     for _ in range(n):
         y[L.S_TH] += 1e-9

@@ -35,6 +35,37 @@ class RotorConfig(_Section):
     journal_diameter_m: float = Field(gt=0.0, description="rotor (sleeve) diameter d_R at the AB")
     unbalance_kg_m: float = Field(ge=0.0, description="AB-plane equivalent unbalance U (Eq. 2.9)")
     unbalance_phase_rad: float = Field(default=0.0, description="angle of U at θ = 0")
+    # Model B (the free rotor, model.md Eq. 2.3):
+    lower_bearing_distance_m: float | None = Field(
+        default=None, gt=0.0, description="model B: distance l_l from the centre of mass down to "
+        "the lower AB plane (needed when the lower AB is on)",
+    )
+    static_unbalance_kg_m: float = Field(
+        default=0.0, ge=0.0, description="model B: static unbalance m e at the centre of mass"
+    )
+    static_unbalance_phase_rad: float = 0.0
+    couple_unbalance_kg_m2: float | None = Field(
+        default=None, ge=0.0, description="model B: couple unbalance (J_d − J_p) τ; None: U l, "
+        "the moment of model A's AB-plane unbalance",
+    )
+    couple_unbalance_phase_rad: float | None = Field(
+        default=None, description="model B: phase of the couple unbalance; None: unbalance_phase_rad"
+    )
+    center_of_mass_fixed: bool = Field(
+        default=False, description="model B: hold the centre of mass laterally (a constraint, "
+        "which makes model B's upper AB obey model A)",
+    )
+
+    @property
+    def couple_unbalance(self) -> float:
+        if self.couple_unbalance_kg_m2 is not None:
+            return self.couple_unbalance_kg_m2
+        return self.unbalance_kg_m * self.bearing_distance_m
+
+    @property
+    def couple_phase(self) -> float:
+        p = self.couple_unbalance_phase_rad
+        return self.unbalance_phase_rad if p is None else p
 
 
 class AuxiliaryBearingConfig(_Section):
@@ -90,6 +121,9 @@ class GeometryConfig(_Section):
     face_radius_m: float | None = Field(
         default=None, gt=0.0, description="mean radius R_e of the end-face annulus; None: d_i/2"
     )
+    axial_bearing: Literal["upper", "lower"] = Field(
+        default="upper", description="model B: the AB whose end face carries the rotor's weight"
+    )
 
 
 class FrictionConfig(_Section):
@@ -129,6 +163,19 @@ class DampingConfig(_Section):
     coefficient_s: float = Field(ge=0.0, description="damping factor c_d")
 
 
+class LowerBearingConfig(_Section):
+    """Model B's lower auxiliary bearing; unset values repeat the upper AB's."""
+
+    enabled: bool = Field(default=False, description="the paper's simplification: no lower AB")
+    auxiliary_bearing: AuxiliaryBearingConfig | None = Field(
+        default=None, description="bearing, c_Tf and ring inertia; None: as the upper AB"
+    )
+    radial_clearance_m: float | None = Field(default=None, gt=0.0)
+    friction_coefficient: float | None = Field(default=None, ge=0.0)
+    static_friction_coefficient: float | None = Field(default=None, ge=0.0)
+    damping_coefficient_s: float | None = Field(default=None, ge=0.0)
+
+
 class InitialStateConfig(_Section):
     """State at the drop (model.md §1.2: all zero except the spin)."""
 
@@ -141,6 +188,11 @@ class InitialStateConfig(_Section):
     vy_m_s: float = 0.0
     vz_m_s: float = 0.0
     inner_ring_speed_rad_s: float = 0.0
+    # Model B: an initial tilt and tilt rate (conical motion at the drop).
+    tilt_x_rad: float = 0.0
+    tilt_y_rad: float = 0.0
+    tilt_rate_x_rad_s: float = 0.0
+    tilt_rate_y_rad_s: float = 0.0
 
 
 class SolverConfig(_Section):
@@ -231,13 +283,17 @@ class Config(_Section):
 
     schema_version: int = SCHEMA_VERSION
     parameter_set: str = Field(default="custom", description="name of the preset it came from")
-    model: Literal["A"] = Field(default="A", description="A: 3-DOF rotor tilting about G")
+    model: Literal["A", "B"] = Field(
+        default="A", description="A: 3-DOF rotor tilting about G (the paper); B: the free 5-DOF "
+        "rotor with upper and lower ABs",
+    )
     gravity_m_s2: float = Field(default=9.81, ge=0.0)
     rotor: RotorConfig
     auxiliary_bearing: AuxiliaryBearingConfig
     geometry: GeometryConfig
     friction: FrictionConfig
     damping: DampingConfig
+    lower_bearing: LowerBearingConfig = LowerBearingConfig()
     initial_state: InitialStateConfig
     solver: SolverConfig = SolverConfig()
     stop: StopConfig = StopConfig()
@@ -251,6 +307,24 @@ class Config(_Section):
             self.stop.whirl_check_time_s
         ):
             raise ValueError("stop.whirl_check_window_s must not exceed stop.whirl_check_time_s")
+        lb = self.lower_bearing
+        if self.model == "A":
+            if lb.enabled:
+                raise ValueError("lower_bearing.enabled needs model = 'B' (model A has one AB)")
+            if self.geometry.axial_bearing != "upper":
+                raise ValueError("geometry.axial_bearing = 'lower' needs model = 'B'")
+            s = self.initial_state
+            if any((s.tilt_x_rad, s.tilt_y_rad, s.tilt_rate_x_rad_s, s.tilt_rate_y_rad_s)):
+                raise ValueError("initial_state.tilt_* need model = 'B' (model A's state is the "
+                                 "AB point: use x_m, y_m, vx_m_s, vy_m_s)")
+        else:
+            if self.friction.end_face != "torque":
+                raise ValueError("friction.end_face: model B supports 'torque' only")
+            if lb.enabled and self.rotor.lower_bearing_distance_m is None:
+                raise ValueError("rotor.lower_bearing_distance_m is required when "
+                                 "lower_bearing.enabled (allowed: > 0 m)")
+            if self.geometry.axial_bearing == "lower" and not lb.enabled:
+                raise ValueError("geometry.axial_bearing = 'lower' needs lower_bearing.enabled")
         return self
 
     # ---- derived ----------------------------------------------------------------------------

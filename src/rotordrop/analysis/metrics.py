@@ -124,7 +124,51 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
     for path in ("cylinder_friction", "axial_friction", "face_friction", "ring_friction", "damping"):
         out[f"energy_{path}_J"] = float(ds[f"energy_{path}"].values[-1])
     out["unbalance_work_J"] = float(ds["work_unbalance"].values[-1])
+    if "whirl_angle_lower" in ds:
+        out.update(lower_bearing_metrics(ds, cfg, termination, stats, windows, t_end))
     return out
+
+
+def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: dict[str, float],
+                          windows: list[list[float]], t_end: float) -> dict[str, Any]:
+    """Model B's lower AB: the same judgement as the upper one, keys prefixed ``lower_``."""
+    from ..touchdown.pack import lower_bearing_values
+
+    a = cfg.analysis
+    t = ds["time"].values
+    w = filtered_whirl_speed(t, ds["whirl_angle_lower"].values, whirl_filter_length_s(cfg))
+    had = bool(np.isfinite(stats.get("first_radial_contact_lower_s", NAN)))
+    direction = classify_whirl(
+        t, w, ds["inner_ring_speed_lower"].values, ds["spin_speed"].values, had_contact=had,
+        stopped_on_backward_whirl=termination == "backward_whirl" and had,
+        end_window_s=a.final_window_s,
+        ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
+        irregular_fluctuation=a.irregular_fluctuation,
+    )
+    end = t >= t[-1] - a.final_window_s - 1e-12
+    ab = lower_bearing_values(cfg)["bearing"]
+    C = float(ab.rated_dynamic_load_N)
+    C0 = float(ab.rated_static_load_N)
+    fn = windowed_maxima(t, ds["normal_force_lower_peak"].values, windows, t_end)
+    fn_max = float(ds["normal_force_lower_peak"].values.max(initial=0.0))
+    return {
+        "lower_whirl_direction": direction,
+        "lower_whirl_speed_final_rad_s": float(np.mean(w[end])),
+        "lower_first_radial_contact_s": float(stats.get("first_radial_contact_lower_s", NAN)),
+        "lower_n_radial_contacts": int(stats.get("n_radial_contacts_lower", 0)),
+        "lower_max_normal_force_N": fn_max,
+        "lower_max_normal_force_by_window_N": fn,
+        "lower_max_tangential_force_by_window_N": windowed_maxima(
+            t, ds["tangential_friction_lower_peak"].values, windows, t_end),
+        "lower_rated_dynamic_load_N": C,
+        "lower_rated_static_load_N": C0,
+        "lower_max_normal_force_over_C": fn_max / C,
+        "lower_exceeds_rated_dynamic_load": bool(fn_max > C),
+        "lower_exceeds_rated_static_load": bool(fn_max > C0),
+        "lower_max_radial_deflection_m": float(ds["radial_deflection_lower_peak"].values.max(initial=0.0)),
+        "lower_max_ball_load_N": float(ds["max_ball_load_lower_peak"].values.max(initial=0.0)),
+        "lower_final_inner_ring_speed_rad_s": float(ds["inner_ring_speed_lower"].values[-1]),
+    }
 
 
 def ensure_metrics(result):

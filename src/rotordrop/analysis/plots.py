@@ -56,9 +56,13 @@ def plot_orbit(result, ax=None, window: Sequence[float] | None = None,
         windows = [window]
     if windows is None:
         windows = [(0.0, min(0.05, t_end)), (max(t_end - 0.05, 0.0), t_end)]
+    two = "x_lower" in ds
     for a, b in windows:
         part = _window(ds, (a, b))
-        ax.plot(part.x * 1e3, part.y * 1e3, lw=0.6, label=f"{a:g}–{b:g} s")
+        ax.plot(part.x * 1e3, part.y * 1e3, lw=0.6, label=f"{'upper AB, ' if two else ''}{a:g}–{b:g} s")
+        if two:
+            ax.plot(part.x_lower * 1e3, part.y_lower * 1e3, lw=0.6, ls="--",
+                    label=f"lower AB, {a:g}–{b:g} s")
     c = result.config.geometry.radial_clearance_m * 1e3
     th = np.linspace(0.0, 2.0 * np.pi, 361)
     ax.plot(c * np.cos(th), c * np.sin(th), "k--", lw=1.0, label=f"clearance c = {c:.3g} mm")
@@ -73,7 +77,12 @@ def plot_normal_force(result, ax=None, window: Sequence[float] | None = None, ra
     """Normal force against time, log scale, with C and C0 and the force windows (paper Fig 5)."""
     ax = _axes(ax)
     ds = _window(result.dataset, window)
-    ax.semilogy(ds.time, np.maximum(ds.normal_force_peak, 1.0), lw=0.6, label="F_n (peak per sample)")
+    two = "normal_force_lower_peak" in ds
+    ax.semilogy(ds.time, np.maximum(ds.normal_force_peak, 1.0), lw=0.6,
+                label="F_n, upper AB (peak per sample)" if two else "F_n (peak per sample)")
+    if two:
+        ax.semilogy(ds.time, np.maximum(ds.normal_force_lower_peak, 1.0), lw=0.6, alpha=0.8,
+                    label="F_n, lower AB")
     if rated:
         ab = result.config.auxiliary_bearing
         ax.axhline(ab.rated_dynamic_load_N, color="C3", ls="--", lw=1.0,

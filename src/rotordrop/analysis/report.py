@@ -76,12 +76,14 @@ def _figure(uri: str, caption: str) -> str:
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
 
-def rated_load_rows(result) -> tuple[list[list[Any]], list[str]]:
-    """Pass/fail of each window's maximum normal force against C and C0."""
+def rated_load_rows(result, prefix: str = "") -> tuple[list[list[Any]], list[str]]:
+    """Pass/fail of each window's maximum normal force against C and C0 (``prefix="lower_"``
+    for model B's lower AB)."""
     s = result.summary
-    C, C0 = s["rated_dynamic_load_N"], s["rated_static_load_N"]
+    C, C0 = s[prefix + "rated_dynamic_load_N"], s[prefix + "rated_static_load_N"]
     rows, classes = [], []
-    for (a, b), f in zip(s["force_windows_s"], s["max_normal_force_by_window_N"], strict=True):
+    for (a, b), f in zip(s["force_windows_s"], s[prefix + "max_normal_force_by_window_N"],
+                         strict=True):
         if math.isnan(f):
             rows.append([f"{a:g}–{b:g} s", f, "", "", "not reached"])
             classes.append("")
@@ -101,7 +103,14 @@ def _run_section(result, source: str, level: int) -> list[str]:
     cfg, s = result.config, result.summary
     h, h2 = f"h{level}", f"h{level + 1}"
     rated_rows, rated_cls = rated_load_rows(result)
-    verdict = "stays within" if not s["exceeds_rated_dynamic_load"] else "<b>exceeds</b>"
+    where = [name for name, key in (("upper", "exceeds_rated_dynamic_load"),
+                                    ("lower", "lower_exceeds_rated_dynamic_load")) if s.get(key)]
+    if not where:
+        verdict = "stays within"
+    elif "lower_exceeds_rated_dynamic_load" in s:
+        verdict = "<b>exceeds</b> (at the " + " and ".join(where) + f" AB{'s' if len(where) > 1 else ''})"
+    else:
+        verdict = "<b>exceeds</b>"
     head = [
         ["termination", result.termination],
         ["whirl direction", s["whirl_direction"]],
@@ -131,6 +140,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
         _table(["quantity", "value"], head),
         f"<{h2}>Normal force against the rated loads</{h2}>",
         _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rated_rows, rated_cls),
+        *_lower_section(result, h2),
         f"<{h2}>Figures</{h2}>",
         _figure(figure_png(plot_orbit(result)),
                 f"{tag}: orbit against the clearance circle (cf. paper Fig 4)"),
@@ -144,6 +154,17 @@ def _run_section(result, source: str, level: int) -> list[str]:
         f"<{h2}>Solver statistics</{h2}>",
         _table(["statistic", "value"], [[k, v] for k, v in result.stats.items()]),
     ]
+
+
+def _lower_section(result, h2: str) -> list[str]:
+    if "lower_max_normal_force_by_window_N" not in result.summary:
+        return []
+    s = result.summary
+    rows, cls = rated_load_rows(result, "lower_")
+    return [f"<{h2}>Lower AB (model B)</{h2}>",
+            f"<p>Whirl at the lower AB: <b>{html.escape(s['lower_whirl_direction'])}</b>; max radial "
+            f"deflection {_fmt(s['lower_max_radial_deflection_m'] * 1e3)} mm.</p>",
+            _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rows, cls)]
 
 
 COMPARE_KEYS = (

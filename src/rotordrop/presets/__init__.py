@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ..config import Config
 
-_PRESETS = {"sun2021": "sun2021"}
+_PRESETS = {"sun2021": "sun2021", "sun2021_b": "sun2021_b"}
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
+"""Model A: event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
 
 Every event function is written so that the event happens when it goes from > 0 to ≤ 0:
 
@@ -29,6 +29,8 @@ from .layout import (
     MD_FACE,
     MD_RC,
     MD_RING,
+    N_EVENT,
+    N_EVENT_A,
     O_DV,
     O_FF,
     O_FN,
@@ -70,6 +72,8 @@ def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, 
     if mode[MD_AC] == 1 and p[P_FACE_LATERAL] == 0.0:
         g[EV_FACE] = mode[MD_FACE] * o[O_VE] if mode[MD_FACE] != 0 else o[O_G_FACE]
     g[EV_RING] = mode[MD_RING] * y[S_BD] if mode[MD_RING] != 0 else o[O_G_RING]
+    for k in range(N_EVENT_A, N_EVENT):
+        g[k] = 1.0  # the lower-bearing events of model B never fire here
 
 
 @njit(cache=True, error_model="numpy")

@@ -21,20 +21,18 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events import apply_event, contact_consistency, event_values, settle_modes
+from .dispatch import apply_event, contact_consistency, evaluate, event_values, settle_modes
 from .layout import (
-    MD_AC,
-    MD_RC,
     N_EVENT,
     N_OBS,
     N_PEAK,
+    N_WORK,
     O_FN,
-    O_KA,
-    O_KR,
+    O_IN_CONTACT,
+    O_IN_RC,
+    O_TCONTACT,
     O_VALID,
     P_F_STOP,
-    P_M_E,
-    P_MASS,
     P_STOP_INVALID,
     PEAK_OBS,
     ST_ACC,
@@ -64,7 +62,6 @@ from .layout import (
     SV_RTOL,
     SV_VSTICK,
 )
-from .rhs import evaluate
 
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
 # weights b − b̂.
@@ -249,8 +246,9 @@ def integrate(
     o_new = np.empty(N_OBS)
     os = np.empty(N_OBS)
     g_new = np.empty(N_EVENT)
+    g_start = np.empty(N_EVENT)
     gs = np.empty(N_EVENT)
-    work = np.zeros(32)
+    work = np.zeros(N_WORK)
     rtol = sv[SV_RTOL]
     h_min = sv[SV_HMIN]
     dt_out = sv[SV_OUT_DT]
@@ -266,12 +264,10 @@ def integrate(
             break
         # Step cap: a fraction of the local contact period while in contact.
         h_max = sv[SV_HMAX_FREE]
-        if mode[MD_RC] == 1 or mode[MD_AC] == 1:
+        if o_cur[O_IN_CONTACT] > 0.0:
             h_max = sv[SV_HMAX_CONTACT]
-            if o_cur[O_KR] > 0.0:
-                h_max = min(h_max, sv[SV_FRAC] * 2.0 * np.pi * np.sqrt(p[P_M_E] / o_cur[O_KR]))
-            if o_cur[O_KA] > 0.0:
-                h_max = min(h_max, sv[SV_FRAC] * 2.0 * np.pi * np.sqrt(p[P_MASS] / o_cur[O_KA]))
+            if o_cur[O_TCONTACT] > 0.0:
+                h_max = min(h_max, sv[SV_FRAC] * o_cur[O_TCONTACT])
         h = min(h, h_max)
         last = False
         if t + h >= t_stop:
@@ -312,6 +308,7 @@ def integrate(
                     first = k
         stats[ST_ACC] += 1.0
         if first >= 0:
+            g_start[:] = g_cur
             t_ev = t + theta_first * h
             _write_outputs(t, t_ev, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
                            ptr, dt_out, ys, dys, os, work, stats, False)
@@ -325,6 +322,18 @@ def integrate(
             stats[ST_RHS] += 1.0
             stats[ST_EVENTS] += 1.0
             event_values(y, mode, p, o_cur, g_cur)
+            # Events at the same instant (both ABs of a symmetric rotor, say): after the first
+            # switch their functions are already past zero and would never be seen crossing,
+            # so switch them here too. A coupled change the first switch caused is settled
+            # inside apply_event; what is still past zero had crossed within this step.
+            for k in range(N_EVENT):
+                if k != first and g_start[k] > 0.0 and g_cur[k] <= 0.0:
+                    apply_event(k, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats,
+                                ST_NRC, ST_NAC, ST_T_RC, ST_T_AC)
+                    evaluate(t, y, mode, p, f, o_cur, work)
+                    stats[ST_RHS] += 1.0
+                    stats[ST_EVENTS] += 1.0
+                    event_values(y, mode, p, o_cur, g_cur)
             err_old = 1.0
         else:
             _write_outputs(t, t + h, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
@@ -361,7 +370,7 @@ def integrate(
             if p[P_STOP_INVALID] == 1.0:
                 stats[ST_STATUS] = STATUS_INVALID
                 break
-        if mode[MD_RC] == 1:
+        if o_cur[O_IN_RC] > 0.0:
             stats[ST_T_CONTACT] += dt
         if o_cur[O_FN] > f_stop:
             stats[ST_STATUS] = STATUS_FORCE

@@ -37,7 +37,18 @@ N_ERR = 10  # x … inner_ring_speed are error-controlled; the rest are quadratu
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_TH, S_OM, S_BE, S_BD = range(10)
 S_AL, S_ECYL, S_EAX, S_EFACE, S_ERING, S_EDAMP, S_WU = range(10, 17)
 
+# The first three entries are shared by every model's parameter table (the integrator reads
+# them without knowing the model).
+COMMON_PARAM_FIELDS: tuple[tuple[str, str, str], ...] = (
+    ("MODEL", "1", "0: model A, 1: model B"),
+    ("F_STOP", "N", "normal force that stops the run (inf: none)"),
+    ("STOP_INVALID", "1", "1: stop when the bearing model leaves its range"),
+)
+P_MODEL, P_F_STOP, P_STOP_INVALID = range(3)
+MODEL_A, MODEL_B = 0.0, 1.0
+
 PARAM_FIELDS: tuple[tuple[str, str, str], ...] = (
+    *COMMON_PARAM_FIELDS,
     ("M_E", "kg", "effective lateral mass at the AB point, J_d / l^2"),
     ("GYRO", "kg m2 m-2", "gyroscopic coefficient J_p / l^2"),
     ("MASS", "kg", "rotor mass m"),
@@ -61,15 +72,13 @@ PARAM_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("PAIR", "1", "1: duplex back-to-back pair, 0: single row"),
     ("HYST", "1", "stick-leaving hysteresis on the friction bound"),
     ("TAU_B", "s", "Baumgarte time of the stick drift correction"),
-    ("F_STOP", "N", "normal force that stops the run (inf: none)"),
-    ("STOP_INVALID", "1", "1: stop when the bearing model leaves its range"),
 )
 N_PARAM_BASE = len(PARAM_FIELDS)
 (
     P_M_E, P_GYRO, P_MASS, P_JP, P_R_J, P_R_I, P_R_E, P_CLEAR, P_GAP_A, P_U, P_U_PHASE,
     P_GRAV, P_MU, P_MU_S, P_C_D, P_CTF, P_J_IR, P_BREAKAWAY, P_FACE_LATERAL, P_AXIAL_LITERAL,
-    P_PAIR, P_HYST, P_TAU_B, P_F_STOP, P_STOP_INVALID,
-) = range(N_PARAM_BASE)
+    P_PAIR, P_HYST, P_TAU_B,
+) = range(3, N_PARAM_BASE)
 P_ROW = N_PARAM_BASE  # offset of the bearing row block (bearing.layout)
 
 MODE_FIELDS: tuple[tuple[str, str, str], ...] = (
@@ -106,26 +115,53 @@ OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("margin_face", "N m", "stick margin of the end-face friction"),
     ("margin_ring", "N m", "stick margin of the ring torque"),
     ("margin_axial", "N", "stick margin of the axial friction"),
+    # Read by the integrator for every model:
+    ("contact_period", "s", "shortest local contact period (0: no contact)"),
+    ("in_contact", "1", "1 while any contact flag is set"),
+    ("in_radial_contact", "1", "1 while any radial contact flag is set"),
+    # Model B's lower auxiliary bearing (zero in model A):
+    ("normal_force_lower", "N", "lower AB: radial contact normal force (damped)"),
+    ("elastic_normal_force_lower", "N", "lower AB: radial contact force without damping"),
+    ("tangential_friction_lower", "N", "lower AB: tangential friction force on the rotor along +t"),
+    ("ring_torque_lower", "N m", "lower AB: torque of the outer ring on the inner ring"),
+    ("ring_drag_lower", "N m", "lower AB: running ring friction torque c_Tf T"),
+    ("radial_deflection_lower", "m", "lower AB: radial deflection r - c (clipped at 0)"),
+    ("sliding_velocity_lower", "m s-1", "lower AB: rotor-to-ring sliding velocity"),
+    ("eccentricity_lower", "m", "lower AB-plane eccentricity r"),
+    ("whirl_speed_lower", "rad s-1", "lower AB: instantaneous whirl speed"),
+    ("max_ball_load_lower", "N", "lower AB: largest ball load Q_max"),
+    ("radial_stiffness_lower", "N m-1", "lower AB: linearised radial contact stiffness"),
+    ("margin_cylinder_lower", "N", "lower AB: stick margin of the cylinder friction"),
+    ("margin_ring_lower", "N m", "lower AB: stick margin of the ring torque"),
 )
 N_OBS = len(OBS_FIELDS)
 (
     O_FN, O_FN_EL, O_FF, O_FZ, O_FZR, O_TE, O_TR, O_TIE, O_DR, O_DA, O_DV, O_VE, O_R, O_AD,
     O_QMAX, O_VALID, O_KR, O_KA, O_G_CYL, O_G_FACE, O_G_RING, O_G_AX,
+    O_TCONTACT, O_IN_CONTACT, O_IN_RC,
+    O_FN_L, O_FN_EL_L, O_FF_L, O_TR_L, O_TIE_L, O_DR_L, O_DV_L, O_R_L, O_AD_L, O_QMAX_L, O_KR_L,
+    O_G_CYL_L, O_G_RING_L,
 ) = range(N_OBS)
+# Observables that are bookkeeping for the integrator, not run-file variables.
+INTERNAL_OBS = frozenset({"in_contact", "in_radial_contact"})
+LOWER_OBS = frozenset(name for name, _, _ in OBS_FIELDS if name.endswith("_lower"))
 
 # Peak-hold channels: the maximum of |obs| between output samples, so that windowed maxima are
 # taken over every accepted step, not only over the resampled output.
-PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX)
+PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX, O_FN_L, O_FF_L, O_DR_L, O_QMAX_L)
 PEAK_FIELDS: tuple[tuple[str, str, str], ...] = tuple(
     (f"{OBS_FIELDS[i][0]}_peak", OBS_FIELDS[i][1], f"peak of |{OBS_FIELDS[i][0]}| since the last sample")
     for i in PEAK_OBS
 )
 N_PEAK = len(PEAK_OBS)
 
-N_EVENT = 6
-EV_RADIAL, EV_AXIAL, EV_CYL, EV_FACE, EV_RING, EV_AX = range(N_EVENT)
+# Events of every model share one index space; a model leaves the ones it lacks at +1.
+N_EVENT = 9
+EV_RADIAL, EV_AXIAL, EV_CYL, EV_FACE, EV_RING, EV_AX, EV_RADIAL_L, EV_CYL_L, EV_RING_L = range(N_EVENT)
+N_EVENT_A = 6
 EVENT_NAMES = ("radial_contact", "axial_contact", "cylinder_stick_slip", "face_stick_slip",
-               "ring_stick_slip", "axial_stick_slip")
+               "ring_stick_slip", "axial_stick_slip", "radial_contact_lower",
+               "cylinder_stick_slip_lower", "ring_stick_slip_lower")
 
 STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_steps_accepted", "accepted steps"),
@@ -140,11 +176,13 @@ STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("contact_time_s", "time spent in radial contact"),
     ("status", "0 running, 1 max_steps, 2 step underflow, 3 NaN, 4 force limit, 5 invalid"),
     ("max_normal_force_N", "largest normal force at any accepted step"),
+    ("n_radial_contacts_lower", "lower AB: radial contact onsets (model B)"),
+    ("first_radial_contact_lower_s", "lower AB: time of the first radial contact (model B)"),
 )
 N_STAT = len(STAT_FIELDS)
 (
     ST_ACC, ST_REJ, ST_RHS, ST_EVENTS, ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_T_INVALID,
-    ST_T_CONTACT, ST_STATUS, ST_FN_MAX,
+    ST_T_CONTACT, ST_STATUS, ST_FN_MAX, ST_NRC_L, ST_T_RC_L,
 ) = range(N_STAT)
 
 STATUS_RUNNING, STATUS_MAX_STEPS, STATUS_UNDERFLOW, STATUS_NAN, STATUS_FORCE, STATUS_INVALID = (
@@ -156,6 +194,7 @@ SOLVER_FIELDS: tuple[str, ...] = (
     "output_dt", "stick_velocity",
 )
 N_SOLVER = len(SOLVER_FIELDS)
+N_WORK = 128  # scratch space of the right-hand sides (stick systems, per-bearing data)
 SV_RTOL, SV_HMAX_FREE, SV_HMAX_CONTACT, SV_FRAC, SV_HMIN, SV_MAX_STEPS, SV_OUT_DT, SV_VSTICK = (
     range(N_SOLVER)
 )

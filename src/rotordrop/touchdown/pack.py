@@ -7,13 +7,17 @@ import numpy as np
 from ..bearing.layout import ROW_SIZE
 from ..config import Config
 from . import layout as L
+from . import layout_b as LB
 
 
 def pack_parameters(cfg: Config) -> np.ndarray:
-    """The model-A parameter vector; the bearing row block sits at ``P_ROW``."""
+    """The parameter vector of the case's model (model A: the bearing row block at ``P_ROW``)."""
+    if cfg.model == "B":
+        return pack_parameters_b(cfg)
     r = cfg.rotor
     ab = cfg.auxiliary_bearing
     p = np.zeros(L.N_PARAM_BASE + ROW_SIZE)
+    p[L.P_MODEL] = L.MODEL_A
     l2 = r.bearing_distance_m**2
     p[L.P_M_E] = r.transverse_inertia_kg_m2 / l2
     p[L.P_GYRO] = r.polar_inertia_kg_m2 / l2
@@ -44,8 +48,108 @@ def pack_parameters(cfg: Config) -> np.ndarray:
     return p
 
 
+def lower_bearing_values(cfg: Config) -> dict:
+    """The lower AB's effective settings (unset ones repeat the upper AB's)."""
+    lb = cfg.lower_bearing
+    ab = lb.auxiliary_bearing or cfg.auxiliary_bearing
+    c = lb.radial_clearance_m or cfg.geometry.radial_clearance_m
+    mu = cfg.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
+    mu_s = lb.static_friction_coefficient
+    if mu_s is None:
+        mu_s = cfg.friction.mu_s if lb.friction_coefficient is None else mu
+    cd = cfg.damping.coefficient_s if lb.damping_coefficient_s is None else lb.damping_coefficient_s
+    return {"bearing": ab, "clearance_m": c, "mu": mu, "mu_s": max(mu_s, mu), "c_d": cd}
+
+
+def pack_parameters_b(cfg: Config) -> np.ndarray:
+    """Model B's parameter vector: upper AB row block at ``PB_ROW``, the lower one after it."""
+    r = cfg.rotor
+    ab = cfg.auxiliary_bearing
+    low = lower_bearing_values(cfg)
+    lab = low["bearing"]
+    p = np.zeros(LB.N_PARAM_BASE_B + 2 * ROW_SIZE)
+    p[L.P_MODEL] = L.MODEL_B
+    p[L.P_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
+    p[L.P_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
+    p[LB.PB_MASS] = r.mass_kg
+    p[LB.PB_JD] = r.transverse_inertia_kg_m2
+    p[LB.PB_JP] = r.polar_inertia_kg_m2
+    p[LB.PB_H_U] = r.bearing_distance_m
+    p[LB.PB_H_L] = -(r.lower_bearing_distance_m or r.bearing_distance_m)
+    p[LB.PB_LOWER_ON] = 1.0 if cfg.lower_bearing.enabled else 0.0
+    p[LB.PB_COM_FIXED] = 1.0 if r.center_of_mass_fixed else 0.0
+    p[LB.PB_AXIAL_AT] = 1.0 if cfg.geometry.axial_bearing == "lower" else 0.0
+    p[LB.PB_R_J] = 0.5 * r.journal_diameter_m
+    p[LB.PB_R_I] = 0.5 * cfg.inner_ring_bore_m
+    p[LB.PB_R_I_L] = 0.5 * r.journal_diameter_m + low["clearance_m"]
+    p[LB.PB_R_E] = cfg.face_radius_m
+    p[LB.PB_CLEAR] = cfg.geometry.radial_clearance_m
+    p[LB.PB_CLEAR_L] = low["clearance_m"]
+    p[LB.PB_GAP_A] = cfg.geometry.axial_gap_m
+    p[LB.PB_E_STATIC] = r.static_unbalance_kg_m
+    p[LB.PB_PH_STATIC] = r.static_unbalance_phase_rad
+    p[LB.PB_U_COUPLE] = r.couple_unbalance
+    p[LB.PB_PH_COUPLE] = r.couple_phase
+    p[LB.PB_GRAV] = cfg.gravity_m_s2
+    p[LB.PB_MU] = cfg.friction.coefficient
+    p[LB.PB_MU_S] = cfg.friction.mu_s
+    p[LB.PB_MU_L] = low["mu"]
+    p[LB.PB_MU_S_L] = low["mu_s"]
+    p[LB.PB_C_D] = cfg.damping.coefficient_s
+    p[LB.PB_C_D_L] = low["c_d"]
+    p[LB.PB_CTF] = ab.friction_torque_coefficient
+    p[LB.PB_CTF_L] = lab.friction_torque_coefficient
+    p[LB.PB_J_IR] = ab.ring_inertia_kg_m2
+    p[LB.PB_J_IR_L] = lab.ring_inertia_kg_m2
+    p[LB.PB_BREAKAWAY] = ab.breakaway_torque_factor
+    p[LB.PB_BREAKAWAY_L] = lab.breakaway_torque_factor
+    p[LB.PB_AXIAL_LITERAL] = 1.0 if cfg.friction.axial == "literal" else 0.0
+    p[LB.PB_PAIR] = 1.0 if ab.arrangement == "duplex_db" else 0.0
+    p[LB.PB_PAIR_L] = 1.0 if lab.arrangement == "duplex_db" else 0.0
+    p[LB.PB_HYST] = cfg.solver.stick_hysteresis
+    p[LB.PB_TAU_B] = cfg.solver.baumgarte_time_s
+    p[LB.PB_ROW : LB.PB_ROW + ROW_SIZE] = ab.row.kernel_params
+    p[LB.PB_ROW + ROW_SIZE : LB.PB_ROW + 2 * ROW_SIZE] = lab.row.kernel_params
+    return p
+
+
+def state_fields(cfg: Config):
+    return LB.STATE_FIELDS_B if cfg.model == "B" else L.STATE_FIELDS
+
+
+def mode_fields(cfg: Config):
+    return LB.MODE_FIELDS_B if cfg.model == "B" else L.MODE_FIELDS
+
+
+def n_error_states(cfg: Config) -> int:
+    return LB.N_ERR_B if cfg.model == "B" else L.N_ERR
+
+
+def state_index(cfg: Config, name: str) -> int:
+    return [f[0] for f in state_fields(cfg)].index(name)
+
+
 def initial_state(cfg: Config) -> np.ndarray:
     s = cfg.initial_state
+    if cfg.model == "B":
+        # The initial AB-point offset and velocity given in initial_state are those of the
+        # upper AB; model B starts them as a translation of the whole rotor.
+        y = np.zeros(LB.N_STATE_B)
+        y[LB.B_X0] = s.x_m
+        y[LB.B_Y0] = s.y_m
+        y[LB.B_VX0] = s.vx_m_s
+        y[LB.B_VY0] = s.vy_m_s
+        y[LB.B_Z] = s.z_m
+        y[LB.B_VZ] = s.vz_m_s
+        y[LB.B_TH] = s.spin_angle_rad
+        y[LB.B_OM] = s.spin_speed_rad_s
+        y[LB.B_BD] = s.inner_ring_speed_rad_s
+        y[LB.B_BD_L] = s.inner_ring_speed_rad_s
+        y[LB.B_PX] = s.tilt_x_rad
+        y[LB.B_PY] = s.tilt_y_rad
+        y[LB.B_WX] = s.tilt_rate_x_rad_s
+        y[LB.B_WY] = s.tilt_rate_y_rad_s
+        return y
     y = np.zeros(L.N_STATE)
     y[L.S_X] = s.x_m
     y[L.S_Y] = s.y_m
@@ -61,6 +165,17 @@ def initial_state(cfg: Config) -> np.ndarray:
 
 def absolute_tolerances(cfg: Config) -> np.ndarray:
     sv = cfg.solver
+    if cfg.model == "B":
+        atol = np.ones(LB.N_STATE_B)
+        atol[[LB.B_X0, LB.B_Y0, LB.B_Z]] = sv.atol_position_m
+        atol[[LB.B_VX0, LB.B_VY0, LB.B_VZ]] = sv.atol_velocity_m_s
+        # Tilts: the position tolerance over the AB lever arm.
+        lever = cfg.rotor.bearing_distance_m
+        atol[[LB.B_PX, LB.B_PY]] = sv.atol_position_m / lever
+        atol[[LB.B_WX, LB.B_WY]] = sv.atol_velocity_m_s / lever
+        atol[[LB.B_TH, LB.B_BE, LB.B_BE_L]] = sv.atol_angle_rad
+        atol[[LB.B_OM, LB.B_BD, LB.B_BD_L]] = sv.atol_speed_rad_s
+        return atol
     atol = np.ones(L.N_STATE)
     atol[[L.S_X, L.S_Y, L.S_Z]] = sv.atol_position_m
     atol[[L.S_VX, L.S_VY, L.S_VZ]] = sv.atol_velocity_m_s
@@ -85,6 +200,8 @@ def solver_vector(cfg: Config) -> np.ndarray:
 
 def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.ndarray:
     """Contact flags from geometry; ring stuck if at rest, else rotating its way."""
+    if p[L.P_MODEL] == L.MODEL_B:
+        return _initial_mode_b(y, p, inner_ring_speed)
     mode = np.zeros(L.N_MODE, dtype=np.int64)
     r = float(np.hypot(y[L.S_X], y[L.S_Y]))
     mode[L.MD_RC] = 1 if r > p[L.P_CLEAR] else 0
@@ -96,16 +213,34 @@ def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.nd
     return mode
 
 
+def _initial_mode_b(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.ndarray:
+    from .rhs_b import ab_point
+
+    mode = np.zeros(LB.N_MODE_B, dtype=np.int64)
+    xu, yu, _, _ = ab_point(y, p[LB.PB_H_U])
+    xl, yl, _, _ = ab_point(y, p[LB.PB_H_L])
+    mode[LB.MB_RC] = 1 if np.hypot(xu, yu) > p[LB.PB_CLEAR] else 0
+    if p[LB.PB_LOWER_ON] == 1.0:
+        mode[LB.MB_RC_L] = 1 if np.hypot(xl, yl) > p[LB.PB_CLEAR_L] else 0
+    mode[LB.MB_AC] = 1 if -(y[LB.B_Z] + p[LB.PB_GAP_A]) > 0 else 0
+    for k in (LB.MB_CYL, LB.MB_CYL_L, LB.MB_FACE, LB.MB_AX):
+        mode[k] = 1
+    ring = 0 if inner_ring_speed == 0.0 else int(np.sign(inner_ring_speed))
+    mode[LB.MB_RING] = ring
+    mode[LB.MB_RING_L] = ring
+    return mode
+
+
 def python_rhs(p: np.ndarray, mode: np.ndarray):
     """``f(t, y)`` wrapping the compiled right-hand side in a fixed mode, for SciPy's solvers.
 
     Used to cross-check the compiled integrator against ``scipy.integrate.solve_ivp`` and to
     measure the cost of a Python-driven integration.
     """
-    from .rhs import evaluate
+    from .dispatch import evaluate
 
     o = np.zeros(L.N_OBS)
-    work = np.zeros(32)
+    work = np.zeros(L.N_WORK)
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         dy = np.empty_like(y)

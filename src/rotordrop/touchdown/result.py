@@ -19,16 +19,42 @@ def build_dataset(
     peaks: np.ndarray,
 ) -> xr.Dataset:
     """Dataset on a ``time`` coordinate, CF ``units``/``long_name`` on every variable."""
+    from . import layout_b as LB
+
+    model_b = cfg.model == "B"
+    lower = model_b and cfg.lower_bearing.enabled
+    states = LB.STATE_FIELDS_B if model_b else L.STATE_FIELDS
+    mode_table = LB.MODE_FIELDS_B if model_b else L.MODE_FIELDS
     data: dict[str, Any] = {}
-    for j, (name, unit, long) in enumerate(L.STATE_FIELDS):
+    for j, (name, unit, long) in enumerate(states):
+        if name.endswith("_lower") and not lower:
+            continue
         data[name] = ("time", ys[:, j].copy(), {"units": unit, "long_name": long})
+    if model_b:
+        # The AB points, so that every metric and figure reads model B as it reads model A.
+        r = cfg.rotor
+        for suffix, h in (("", r.bearing_distance_m),
+                          ("_lower", -(r.lower_bearing_distance_m or r.bearing_distance_m))):
+            if suffix and not lower:
+                continue
+            where = "upper" if not suffix else "lower"
+            data["x" + suffix] = ("time", ys[:, LB.B_X0] + h * ys[:, LB.B_PY],
+                                  {"units": "m", "long_name": f"{where} AB-plane rotor position, x"})
+            data["y" + suffix] = ("time", ys[:, LB.B_Y0] - h * ys[:, LB.B_PX],
+                                  {"units": "m", "long_name": f"{where} AB-plane rotor position, y"})
     for j, (name, unit, long) in enumerate(L.OBS_FIELDS):
-        if name.startswith("margin_"):
+        if name.startswith("margin_") or name in L.INTERNAL_OBS:
+            continue
+        if name in L.LOWER_OBS and not lower:
             continue
         data[name] = ("time", obs[:, j].copy(), {"units": unit, "long_name": long})
-    for j, (name, unit, long) in enumerate(L.MODE_FIELDS):
+    for j, (name, unit, long) in enumerate(mode_table):
+        if name.endswith("_lower") and not lower:
+            continue
         data[name] = ("time", modes[:, j].astype(np.int8), {"units": unit, "long_name": long})
     for j, (name, unit, long) in enumerate(L.PEAK_FIELDS):
+        if name.removesuffix("_peak") in L.LOWER_OBS and not lower:
+            continue
         data[name] = ("time", peaks[:, j].copy(), {"units": unit, "long_name": long})
     ds = xr.Dataset(
         data,
@@ -66,9 +92,12 @@ class Result:
         y_end: np.ndarray, wall_time_s: float,
     ) -> Result:
         stats = {name: float(stats_arr[i]) for i, (name, _) in enumerate(L.STAT_FIELDS)}
-        for k in ("first_radial_contact_s", "first_axial_contact_s"):
+        for k in ("first_radial_contact_s", "first_axial_contact_s", "first_radial_contact_lower_s"):
             if stats[k] < 0.0:
                 stats[k] = float("nan")
+        if not (cfg.model == "B" and cfg.lower_bearing.enabled):
+            stats.pop("n_radial_contacts_lower")
+            stats.pop("first_radial_contact_lower_s")
         stats["wall_time_s"] = float(wall_time_s)
         stats["t_reached_s"] = float(t_end)
         stats.pop("status")
@@ -82,6 +111,8 @@ class Result:
 
 
 def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
+    from .pack import state_index
+
     """The solver-level summary (issue: touchdown core); analysis adds the paper's metrics."""
     ds = res.dataset
     s = res.stats
@@ -94,9 +125,9 @@ def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
         "first_axial_contact_s": s["first_axial_contact_s"],
         "max_normal_force_N": float(max(s["max_normal_force_N"], fn_peak.max(initial=0.0))),
         "max_radial_deflection_m": float(dr_peak.max(initial=0.0)),
-        "final_spin_speed_rad_s": float(y_end[L.S_OM]),
-        "final_inner_ring_speed_rad_s": float(y_end[L.S_BD]),
-        "final_axial_position_m": float(y_end[L.S_Z]),
+        "final_spin_speed_rad_s": float(y_end[state_index(res.config, "spin_speed")]),
+        "final_inner_ring_speed_rad_s": float(y_end[state_index(res.config, "inner_ring_speed")]),
+        "final_axial_position_m": float(y_end[state_index(res.config, "z")]),
         "n_radial_contacts": int(s["n_radial_contacts"]),
         "n_axial_contacts": int(s["n_axial_contacts"]),
         "contact_time_fraction": s["contact_time_s"] / max(s["t_reached_s"], 1e-300),

@@ -36,10 +36,13 @@ from .layout import (
     O_G_CYL,
     O_G_FACE,
     O_G_RING,
+    O_IN_CONTACT,
+    O_IN_RC,
     O_KA,
     O_KR,
     O_QMAX,
     O_R,
+    O_TCONTACT,
     O_TE,
     O_TIE,
     O_TR,
@@ -324,3 +327,15 @@ def evaluate(
     o[O_VALID] = valid
     o[O_KR] = kr
     o[O_KA] = ka
+    # Step cap of the integrator: a fraction of the local contact period (model.md §8.1).
+    in_contact = mode[MD_RC] == 1 or mode[MD_AC] == 1
+    tc = 0.0
+    if in_contact:
+        if kr > 0.0:
+            tc = 2.0 * np.pi * np.sqrt(M_e / kr)
+        if ka > 0.0:
+            ta = 2.0 * np.pi * np.sqrt(m / ka)
+            tc = ta if tc == 0.0 else min(tc, ta)
+    o[O_TCONTACT] = tc
+    o[O_IN_CONTACT] = 1.0 if in_contact else 0.0
+    o[O_IN_RC] = 1.0 if mode[MD_RC] == 1 else 0.0

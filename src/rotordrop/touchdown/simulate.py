@@ -10,11 +10,19 @@ import numpy as np
 
 from ..config import Config
 from . import layout as L
-from .events import event_values, settle_modes
+from .dispatch import evaluate, event_values, settle_modes
 from .integrator import integrate
-from .pack import absolute_tolerances, initial_mode, initial_state, pack_parameters, solver_vector
+from .pack import (
+    absolute_tolerances,
+    initial_mode,
+    initial_state,
+    mode_fields,
+    n_error_states,
+    pack_parameters,
+    solver_vector,
+    state_index,
+)
 from .result import Result, build_dataset
-from .rhs import evaluate
 from .stopping import TERMINATION_BY_STATUS, is_backward_whirl
 
 ProgressCallback = Callable[[float, float], Any]
@@ -38,19 +46,23 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     t_end = cfg.stop.t_end_s
     dt_out = sv[L.SV_OUT_DT]
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
-    out_y = np.zeros((n_out, L.N_STATE))
+    n_state = y.size
+    n_err = n_error_states(cfg)
+    i_om, i_bd = state_index(cfg, "spin_speed"), state_index(cfg, "inner_ring_speed")
+    out_y = np.zeros((n_out, n_state))
     out_o = np.zeros((n_out, L.N_OBS))
-    out_mode = np.zeros((n_out, L.N_MODE))
+    out_mode = np.zeros((n_out, len(mode_fields(cfg))))
     out_peak = np.zeros((n_out, L.N_PEAK))
     ptr = np.zeros(1, dtype=np.int64)
     peak = np.zeros(L.N_PEAK)
     stats = np.zeros(L.N_STAT)
     stats[L.ST_T_RC] = -1.0
     stats[L.ST_T_AC] = -1.0
-    f = np.zeros(L.N_STATE)
+    stats[L.ST_T_RC_L] = -1.0
+    f = np.zeros(n_state)
     o_cur = np.zeros(L.N_OBS)
     g_cur = np.zeros(L.N_EVENT)
-    work = np.zeros(32)
+    work = np.zeros(L.N_WORK)
     evaluate(0.0, y, mode, p, f, o_cur, work)
     settle_modes(0.0, y, mode, p, f, o_cur, work)
     evaluate(0.0, y, mode, p, f, o_cur, work)
@@ -72,7 +84,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     t_kernel = 0.0
     for tb in bounds:
         tk = time.perf_counter()
-        t = integrate(t, tb, y, f, mode, p, atol, sv, L.N_ERR, h_state, stats, out_y, out_o,
+        t = integrate(t, tb, y, f, mode, p, atol, sv, n_err, h_state, stats, out_y, out_o,
                       out_mode, out_peak, ptr, peak, o_cur, g_cur)
         t_kernel += time.perf_counter() - tk
         if bar is not None:
@@ -83,7 +95,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
         if status != L.STATUS_RUNNING:
             termination = TERMINATION_BY_STATUS[status]
             break
-        if not np.all(np.isfinite(y[: L.N_ERR])):
+        if not np.all(np.isfinite(y[:n_err])):
             termination = "numerical_failure"
             break
         if check and abs(t - check_t) < 1e-12:
@@ -91,7 +103,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
             t_s = np.arange(k1) * dt_out
             win = t_s >= check_t - cfg.stop.whirl_check_window_s - 1e-12
             if is_backward_whirl(
-                out_o[:k1][win, L.O_AD], y[L.S_BD], y[L.S_OM], cfg.initial_state.spin_speed_rad_s,
+                out_o[:k1][win, L.O_AD], y[i_bd], y[i_om], cfg.initial_state.spin_speed_rad_s,
                 cfg.stop.backward_whirl_rule, cfg.stop.ring_stopped_fraction,
             ):
                 termination = "backward_whirl"
