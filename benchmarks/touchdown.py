@@ -85,6 +85,15 @@ def main() -> None:
                     max_step=win.solver.max_step_contact_s)
     t_scipy = time.perf_counter() - t0
 
+    # Model B beside model A: its own preset (two ABs, free centre of mass) and model A's
+    # preset run as model B (one AB, free centre of mass).
+    b_pre = load_preset("sun2021_b")
+    simulate(b_pre.with_overrides({"stop.t_end_s": 0.01}))
+    t_b_fwd, r_b_fwd = _best(lambda: simulate(b_pre), repeat=2)
+    t_b_bwd, r_b_bwd = _best(lambda: simulate(b_pre.with_overrides(
+        {"auxiliary_bearing.friction_torque_coefficient": 2.0})), repeat=3)
+    t_b_one, r_b_one = _best(lambda: simulate(fwd.with_overrides({"model": "B"})), repeat=2)
+
     s = r_fwd.summary
     rows = [
         ("20 s run, c_Tf = 0.1 (warm) [s]", f"{t_fwd:.3f}", "<= 1 (aim 0.3)"),
@@ -104,6 +113,13 @@ def main() -> None:
         ("rotordrop time per step [us]", f"{t_kernel / r_win.summary['n_steps_accepted'] * 1e6:.2f}", ""),
         ("speed-up over the scipy path (simulate)", f"{t_scipy / t_ours:.0f}x", ">= 300x"),
         ("speed-up over the scipy path (kernel)", f"{t_scipy / t_kernel:.0f}x", ">= 300x"),
+        ("model B, sun2021_b, 20 s at c_Tf = 0.1 [s]", f"{t_b_fwd:.3f}", "<= 1.5"),
+        ("  whirl / accepted steps per simulated s",
+         f"{r_b_fwd.summary['whirl_direction']} / {r_b_fwd.summary['n_steps_accepted'] / 20:.0f}", ""),
+        ("model B, sun2021_b, c_Tf = 2 to its stop [s]", f"{t_b_bwd:.3f}",
+         f"{r_b_bwd.termination} at {r_b_bwd.stats['t_reached_s']:.2f} s"),
+        ("model B, sun2021 (one AB), 20 s at c_Tf = 0.1 [s]", f"{t_b_one:.3f}",
+         r_b_one.summary["whirl_direction"]),
     ]
     print(f"{'quantity':42s} {'value':>26s}   target")
     for name, val, tgt in rows:

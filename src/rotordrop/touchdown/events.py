@@ -1,4 +1,7 @@
-"""Model A: event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
+"""Event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
+
+These are model A's; the integrator calls them for every model, and each hands a model-B
+parameter vector to its counterpart in :mod:`.events_b`.
 
 Every event function is written so that the event happens when it goes from > 0 to ≤ 0:
 
@@ -16,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .events_b import apply_event_b, contact_consistency_b, event_values_b, settle_modes_b
 from .layout import (
     EV_AX,
     EV_AXIAL,
@@ -29,6 +33,7 @@ from .layout import (
     MD_FACE,
     MD_RC,
     MD_RING,
+    MODEL_B,
     N_EVENT,
     N_EVENT_A,
     O_DV,
@@ -48,6 +53,7 @@ from .layout import (
     P_CLEAR,
     P_FACE_LATERAL,
     P_GAP_A,
+    P_MODEL,
     S_BD,
     S_VZ,
     S_Z,
@@ -58,6 +64,9 @@ from .rhs import evaluate
 @njit(cache=True, error_model="numpy")
 def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, g: np.ndarray) -> None:
     """Fill ``g`` (length N_EVENT) from the state, mode and observables at one point."""
+    if p[P_MODEL] == MODEL_B:
+        event_values_b(y, mode, p, o, g)
+        return
     dr = o[O_R] - p[P_CLEAR]
     da = -(y[S_Z] + p[P_GAP_A])  # signed: negative while the axial gap is open
     g[EV_RADIAL] = dr if mode[MD_RC] == 1 else -dr
@@ -113,6 +122,10 @@ def apply_event(
     st_nrc: int, st_nac: int, st_t_rc: int, st_t_ac: int,
 ) -> None:
     """Change the mode for event ``ev`` located at (t, y)."""
+    if p[P_MODEL] == MODEL_B:
+        apply_event_b(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_nrc, st_nac,
+                      st_t_rc, st_t_ac)
+        return
     evaluate(t, y, mode, p, dy, o, work)
     if ev == EV_RADIAL:
         if mode[MD_RC] == 1:
@@ -180,6 +193,9 @@ def settle_modes(
     do that), and turns a slipping interface whose slip velocity clearly opposes its assumed
     direction (an interface that just became active again) to the actual direction.
     """
+    if p[P_MODEL] == MODEL_B:
+        settle_modes_b(t, y, mode, p, dy, o, work)
+        return
     for _ in range(8):
         evaluate(t, y, mode, p, dy, o, work)
         changed = False
@@ -208,6 +224,8 @@ def settle_modes(
 @njit(cache=True, error_model="numpy")
 def contact_consistency(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray) -> bool:
     """Clear a contact flag that geometry contradicts (a grazing contact the detector missed)."""
+    if p[P_MODEL] == MODEL_B:
+        return contact_consistency_b(y, mode, p, o)
     changed = False
     if mode[MD_RC] == 1 and o[O_R] < p[P_CLEAR]:
         mode[MD_RC] = 0

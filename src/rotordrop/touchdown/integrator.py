@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .dispatch import apply_event, contact_consistency, evaluate, event_values, settle_modes
+from .events import apply_event, contact_consistency, event_values, settle_modes
 from .layout import (
     N_EVENT,
     N_OBS,
@@ -62,6 +62,7 @@ from .layout import (
     SV_RTOL,
     SV_VSTICK,
 )
+from .rhs import evaluate
 
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
 # weights b − b̂.
@@ -267,7 +268,7 @@ def integrate(
         if o_cur[O_IN_CONTACT] > 0.0:
             h_max = sv[SV_HMAX_CONTACT]
             if o_cur[O_TCONTACT] > 0.0:
-                h_max = min(h_max, sv[SV_FRAC] * o_cur[O_TCONTACT])
+                h_max = min(h_max, sv[SV_FRAC] * 2.0 * np.pi * np.sqrt(o_cur[O_TCONTACT]))
         h = min(h, h_max)
         last = False
         if t + h >= t_stop:
@@ -384,3 +385,4 @@ def integrate(
     h_state[0] = h
     h_state[1] = err_old
     return t
+

@@ -116,7 +116,7 @@ OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("margin_ring", "N m", "stick margin of the ring torque"),
     ("margin_axial", "N", "stick margin of the axial friction"),
     # Read by the integrator for every model:
-    ("contact_period", "s", "shortest local contact period (0: no contact)"),
+    ("contact_mass_stiffness", "s2", "smallest effective mass / contact stiffness (0: none)"),
     ("in_contact", "1", "1 while any contact flag is set"),
     ("in_radial_contact", "1", "1 while any radial contact flag is set"),
     # Model B's lower auxiliary bearing (zero in model A):
@@ -143,7 +143,7 @@ N_OBS = len(OBS_FIELDS)
     O_G_CYL_L, O_G_RING_L,
 ) = range(N_OBS)
 # Observables that are bookkeeping for the integrator, not run-file variables.
-INTERNAL_OBS = frozenset({"in_contact", "in_radial_contact"})
+INTERNAL_OBS = frozenset({"in_contact", "in_radial_contact", "contact_mass_stiffness"})
 LOWER_OBS = frozenset(name for name, _, _ in OBS_FIELDS if name.endswith("_lower"))
 
 # Peak-hold channels: the maximum of |obs| between output samples, so that windowed maxima are

@@ -65,9 +65,11 @@ PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("CLEAR_L", "m", "lower AB radial clearance"),
     ("GAP_A", "m", "axial gap g_a"),
     ("E_STATIC", "kg m", "static unbalance m e at the centre of mass"),
-    ("PH_STATIC", "rad", "phase of the static unbalance"),
+    ("COS_STATIC", "1", "cosine of the static unbalance's phase"),
+    ("SIN_STATIC", "1", "sine of the static unbalance's phase"),
     ("U_COUPLE", "kg m2", "couple unbalance (J_d − J_p) tau"),
-    ("PH_COUPLE", "rad", "phase of the couple unbalance"),
+    ("COS_COUPLE", "1", "cosine of the couple unbalance's phase"),
+    ("SIN_COUPLE", "1", "sine of the couple unbalance's phase"),
     ("GRAV", "m s-2", "gravity g"),
     ("MU", "1", "upper AB kinetic friction coefficient (also the axial cylinder friction)"),
     ("MU_S", "1", "upper AB static friction coefficient"),
@@ -90,8 +92,9 @@ PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
 N_PARAM_BASE_B = len(PARAM_FIELDS_B)
 (
     PB_MASS, PB_JD, PB_JP, PB_H_U, PB_H_L, PB_LOWER_ON, PB_COM_FIXED, PB_AXIAL_AT, PB_R_J, PB_R_I,
-    PB_R_I_L, PB_R_E, PB_CLEAR, PB_CLEAR_L, PB_GAP_A, PB_E_STATIC, PB_PH_STATIC, PB_U_COUPLE,
-    PB_PH_COUPLE, PB_GRAV, PB_MU, PB_MU_S, PB_MU_L, PB_MU_S_L, PB_C_D, PB_C_D_L, PB_CTF, PB_CTF_L,
+    PB_R_I_L, PB_R_E, PB_CLEAR, PB_CLEAR_L, PB_GAP_A, PB_E_STATIC, PB_COS_STATIC, PB_SIN_STATIC,
+    PB_U_COUPLE, PB_COS_COUPLE, PB_SIN_COUPLE, PB_GRAV, PB_MU, PB_MU_S, PB_MU_L, PB_MU_S_L,
+    PB_C_D, PB_C_D_L, PB_CTF, PB_CTF_L,
     PB_J_IR, PB_J_IR_L, PB_BREAKAWAY, PB_BREAKAWAY_L, PB_AXIAL_LITERAL, PB_PAIR, PB_PAIR_L,
     PB_HYST, PB_TAU_B,
 ) = range(3, N_PARAM_BASE_B)

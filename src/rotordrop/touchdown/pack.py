@@ -87,9 +87,11 @@ def pack_parameters_b(cfg: Config) -> np.ndarray:
     p[LB.PB_CLEAR_L] = low["clearance_m"]
     p[LB.PB_GAP_A] = cfg.geometry.axial_gap_m
     p[LB.PB_E_STATIC] = r.static_unbalance_kg_m
-    p[LB.PB_PH_STATIC] = r.static_unbalance_phase_rad
+    p[LB.PB_COS_STATIC] = np.cos(r.static_unbalance_phase_rad)
+    p[LB.PB_SIN_STATIC] = np.sin(r.static_unbalance_phase_rad)
     p[LB.PB_U_COUPLE] = r.couple_unbalance
-    p[LB.PB_PH_COUPLE] = r.couple_phase
+    p[LB.PB_COS_COUPLE] = np.cos(r.couple_phase)
+    p[LB.PB_SIN_COUPLE] = np.sin(r.couple_phase)
     p[LB.PB_GRAV] = cfg.gravity_m_s2
     p[LB.PB_MU] = cfg.friction.coefficient
     p[LB.PB_MU_S] = cfg.friction.mu_s
@@ -237,7 +239,7 @@ def python_rhs(p: np.ndarray, mode: np.ndarray):
     Used to cross-check the compiled integrator against ``scipy.integrate.solve_ivp`` and to
     measure the cost of a Python-driven integration.
     """
-    from .dispatch import evaluate
+    from .rhs import evaluate
 
     o = np.zeros(L.N_OBS)
     work = np.zeros(L.N_WORK)

@@ -23,6 +23,7 @@ from .layout import (
     MD_FACE,
     MD_RC,
     MD_RING,
+    MODEL_B,
     O_AD,
     O_DA,
     O_DR,
@@ -62,6 +63,7 @@ from .layout import (
     P_JP,
     P_M_E,
     P_MASS,
+    P_MODEL,
     P_MU,
     P_MU_S,
     P_PAIR,
@@ -99,43 +101,8 @@ from .physics import (
     sopanen_damped_force,
     unbalance_force,
 )
-
-
-@njit(cache=True, error_model="numpy")
-def _solve_stick(
-    A: np.ndarray, b: np.ndarray, stuck: np.ndarray, lam: np.ndarray, n: int
-) -> None:
-    """Solve A_ss λ_s = b_s − A_sk λ_k for the stuck entries of λ (Gaussian elimination).
-
-    ``A`` (n×n, SPD), ``b`` and ``lam`` (known entries set) are overwritten in place.
-    """
-    # Move the known (slipping) unknowns to the right-hand side.
-    for i in range(n):
-        if stuck[i] != 0.0:
-            for j in range(n):
-                if stuck[j] == 0.0:
-                    b[i] -= A[i, j] * lam[j]
-    # Forward elimination over the stuck sub-block.
-    for k in range(n):
-        if stuck[k] == 0.0:
-            continue
-        piv = A[k, k]
-        for i in range(k + 1, n):
-            if stuck[i] == 0.0:
-                continue
-            f = A[i, k] / piv
-            for j in range(k, n):
-                if stuck[j] != 0.0:
-                    A[i, j] -= f * A[k, j]
-            b[i] -= f * b[k]
-    for k in range(n - 1, -1, -1):
-        if stuck[k] == 0.0:
-            continue
-        s = b[k]
-        for j in range(k + 1, n):
-            if stuck[j] != 0.0:
-                s -= A[k, j] * lam[j]
-        lam[k] = s / A[k, k]
+from .rhs_b import evaluate_b
+from .stick import solve_stick
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,7 +110,14 @@ def evaluate(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray,
 ) -> None:
-    """State derivative ``dy`` and observables ``o`` of model A at (t, y) in ``mode``."""
+    """State derivative ``dy`` and observables ``o`` of model A at (t, y) in ``mode``.
+
+    The integrator calls this function for every model; a model-B parameter vector is handed
+    to model B's kernel here (one branch, so model A keeps a single call level).
+    """
+    if p[P_MODEL] == MODEL_B:
+        evaluate_b(t, y, mode, p, dy, o, work)
+        return
     x = y[S_X]
     yy = y[S_Y]
     vx = y[S_VX]
@@ -261,7 +235,7 @@ def evaluate(
     )
     lam[2] = -T_run * ring if ring != 0 else 0.0
     if stuck[0] + stuck[1] + stuck[2] > 0.0:
-        _solve_stick(A, b, stuck, lam, 3)
+        solve_stick(A, b, stuck, lam, 3)
     Ff = lam[0]
     Te = lam[1]
     Tr = lam[2]
@@ -329,12 +303,13 @@ def evaluate(
     o[O_KA] = ka
     # Step cap of the integrator: a fraction of the local contact period (model.md §8.1).
     in_contact = mode[MD_RC] == 1 or mode[MD_AC] == 1
+    # The integrator takes 2π√ of the smallest mass/stiffness ratio once per step.
     tc = 0.0
     if in_contact:
         if kr > 0.0:
-            tc = 2.0 * np.pi * np.sqrt(M_e / kr)
+            tc = M_e / kr
         if ka > 0.0:
-            ta = 2.0 * np.pi * np.sqrt(m / ka)
+            ta = m / ka
             tc = ta if tc == 0.0 else min(tc, ta)
     o[O_TCONTACT] = tc
     o[O_IN_CONTACT] = 1.0 if in_contact else 0.0

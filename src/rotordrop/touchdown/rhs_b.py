@@ -103,6 +103,8 @@ from .layout_b import (
     PB_CLEAR,
     PB_CLEAR_L,
     PB_COM_FIXED,
+    PB_COS_COUPLE,
+    PB_COS_STATIC,
     PB_CTF,
     PB_CTF_L,
     PB_E_STATIC,
@@ -123,13 +125,13 @@ from .layout_b import (
     PB_MU_S_L,
     PB_PAIR,
     PB_PAIR_L,
-    PB_PH_COUPLE,
-    PB_PH_STATIC,
     PB_R_E,
     PB_R_I,
     PB_R_I_L,
     PB_R_J,
     PB_ROW,
+    PB_SIN_COUPLE,
+    PB_SIN_STATIC,
     PB_TAU_B,
     PB_U_COUPLE,
 )
@@ -140,7 +142,7 @@ from .physics import (
     sliding_velocity,
     sopanen_damped_force,
 )
-from .rhs import _solve_stick
+from .stick import solve_stick
 
 
 @njit(cache=True, error_model="numpy")
@@ -248,15 +250,18 @@ def evaluate_b(
     in_axial = mode[MB_AC] == 1 and Fz > 0.0
 
     # ---- free accelerations (all friction λ = 0) -------------------------------------------------
-    th_s = y[B_TH] + p[PB_PH_STATIC]
-    th_c = y[B_TH] + p[PB_PH_COUPLE]
+    # One sine and cosine of θ; the phases are rotated in with their stored cosines and sines.
+    ct = np.cos(y[B_TH])
+    st = np.sin(y[B_TH])
     O2 = Om * Om
-    Fsx = p[PB_E_STATIC] * O2 * np.cos(th_s)
-    Fsy = p[PB_E_STATIC] * O2 * np.sin(th_s)
+    es = p[PB_E_STATIC] * O2
+    Fsx = es * (ct * p[PB_COS_STATIC] - st * p[PB_SIN_STATIC])
+    Fsy = es * (st * p[PB_COS_STATIC] + ct * p[PB_SIN_STATIC])
     # Couple unbalance: M_y − i M_x = U_c Ω² e^{i(θ + φ_c)}, the moment of an AB-plane
     # unbalance U at height l when U_c = U l (model A's Eq. 2.9).
-    Mcy = p[PB_U_COUPLE] * O2 * np.cos(th_c)
-    Mcx = -p[PB_U_COUPLE] * O2 * np.sin(th_c)
+    uc = p[PB_U_COUPLE] * O2
+    Mcy = uc * (ct * p[PB_COS_COUPLE] - st * p[PB_SIN_COUPLE])
+    Mcx = -uc * (st * p[PB_COS_COUPLE] + ct * p[PB_SIN_COUPLE])
     Qx0 = Fsx
     Qy0 = Fsy
     Mx0 = Mcx
@@ -331,7 +336,7 @@ def evaluate_b(
     lam[3] = -Tr0 * ring0 if ring0 != 0 else 0.0
     lam[4] = -Tr1 * ring1 if (lower_on and ring1 != 0) else 0.0
     if stuck[0] + stuck[1] + stuck[2] + stuck[3] + stuck[4] > 0.0:
-        _solve_stick(A, b, stuck, lam, 5)
+        solve_stick(A, b, stuck, lam, 5)
     Ffu = lam[0]
     Ffl = lam[1]
     Te = lam[2]
@@ -429,17 +434,17 @@ def evaluate_b(
     o[O_AD_L] = ad1
     o[O_QMAX_L] = q1
     o[O_KR_L] = kr1
-    # Step cap: the shortest contact period, each AB with its own effective mass 1/μ_kk.
+    # Step cap: the smallest mass/stiffness ratio, each AB with its own effective mass 1/μ_kk.
     in_contact = mode[MB_RC] == 1 or mode[MB_AC] == 1 or (lower_on and mode[MB_RC_L] == 1)
     tc = 0.0
     if in_contact:
         if kr0 > 0.0:
-            tc = 2.0 * np.pi * np.sqrt(1.0 / (mu_uu * kr0))
+            tc = 1.0 / (mu_uu * kr0)
         if kr1 > 0.0:
-            t1 = 2.0 * np.pi * np.sqrt(1.0 / (mu_ll * kr1))
+            t1 = 1.0 / (mu_ll * kr1)
             tc = t1 if tc == 0.0 else min(tc, t1)
         if ka > 0.0:
-            ta = 2.0 * np.pi * np.sqrt(m / ka)
+            ta = m / ka
             tc = ta if tc == 0.0 else min(tc, ta)
     o[O_TCONTACT] = tc
     o[O_IN_CONTACT] = 1.0 if in_contact else 0.0

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..config import Config
 from . import layout as L
-from .dispatch import evaluate, event_values, settle_modes
+from .events import event_values, settle_modes
 from .integrator import integrate
 from .pack import (
     absolute_tolerances,
@@ -23,6 +23,7 @@ from .pack import (
     state_index,
 )
 from .result import Result, build_dataset
+from .rhs import evaluate
 from .stopping import TERMINATION_BY_STATUS, is_backward_whirl
 
 ProgressCallback = Callable[[float, float], Any]
