@@ -269,6 +269,13 @@ class AnalysisConfig(_Section):
         default=0.1, gt=0.0, description="forward needs (max − min)/mean of the filtered whirl "
         "speed in the end window below this; else irregular",
     )
+    early_window_s: float = Field(
+        default=0.05, gt=0.0, description="the first rub-impacts: contacts and force in [0, this)"
+    )
+    force_threshold_N: float = Field(
+        default=800e3, gt=0.0, description="report when F_n first exceeds this (the paper's "
+        "800 kN at c_Tf = 2)",
+    )
 
     @model_validator(mode="after")
     def _check_windows(self) -> AnalysisConfig:

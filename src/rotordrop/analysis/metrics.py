@@ -44,6 +44,36 @@ def windowed_maxima(t: np.ndarray, peak: np.ndarray, windows, t_end: float) -> l
     return out
 
 
+def contact_onsets_by_window(t: np.ndarray, flag: np.ndarray, windows, t_end: float) -> list[float]:
+    """Contact onsets (0 → 1 of a sampled contact flag) per [start, end) window; NaN where the
+    run did not reach. Sampled at the output rate, so two onsets within one output interval
+    count once (the solver's own counters count every located event)."""
+    on = np.zeros(t.size, dtype=bool)
+    if t.size:
+        on[0] = flag[0] == 1
+        on[1:] = (flag[1:] == 1) & (flag[:-1] == 0)
+    out = []
+    for a, b in windows:
+        if a >= t_end:
+            out.append(NAN)
+            continue
+        sel = (t >= a) & (t < b)
+        out.append(float(np.count_nonzero(on & sel)))
+    return out
+
+
+def _window_mean(t: np.ndarray, w: np.ndarray, a: float, b: float) -> float:
+    """Mean of w over [a, b] (the paper's whirl check window, 0.45-0.5 s); NaN if not reached."""
+    sel = (t >= a - 1e-12) & (t <= b + 1e-12)
+    return float(np.mean(w[sel])) if t.size and t[-1] >= b - 1e-12 and np.any(sel) else NAN
+
+
+def first_time_above(t: np.ndarray, peak: np.ndarray, threshold: float) -> float:
+    """First output time whose peak-hold value exceeds ``threshold`` (NaN if never)."""
+    idx = np.nonzero(peak > threshold)[0]
+    return float(t[idx[0]]) if idx.size else NAN
+
+
 def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
                       stats: dict[str, float]) -> dict[str, Any]:
     """Metrics that other parts rely on (keys documented in the analysis issue), flat and
@@ -102,6 +132,9 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         "whirl_speed_steady_min_rad_s": st_min,
         "whirl_speed_steady_max_rad_s": st_max,
         "whirl_speed_final_rad_s": steady_speed,
+        "whirl_speed_at_check_rad_s": _window_mean(
+            t, w, cfg.stop.whirl_check_time_s - cfg.stop.whirl_check_window_s,
+            cfg.stop.whirl_check_time_s),
         "force_windows_s": windows,
         "max_normal_force_by_window_N": fn_win,
         "max_tangential_force_by_window_N": ff_win,
@@ -119,6 +152,16 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         "final_radial_deflection_m": float(ds["radial_deflection_peak"].values[end].max(initial=0.0)),
         "max_axial_deflection_m": float(ds["axial_deflection"].values.max(initial=0.0)),
         "n_axial_bounces": max(n_ax - 1, 0),
+        "n_axial_contacts_by_window": contact_onsets_by_window(t, ds["axial_contact"].values, windows,
+                                                                t_end),
+        "n_radial_contacts_by_window": contact_onsets_by_window(t, ds["radial_contact"].values,
+                                                                 windows, t_end),
+        "n_radial_contacts_early": contact_onsets_by_window(
+            t, ds["radial_contact"].values, [[0.0, a.early_window_s]], t_end)[0],
+        "max_normal_force_early_N": windowed_maxima(t, ds["normal_force_peak"].values,
+                                                    [[0.0, a.early_window_s]], t_end)[0],
+        "first_time_above_force_threshold_s": first_time_above(t, ds["normal_force_peak"].values,
+                                                               a.force_threshold_N),
         "steady_axial_position_m": float(np.mean(ds["z"].values[end])),
     }
     for path in ("cylinder_friction", "axial_friction", "face_friction", "ring_friction", "damping"):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ..config import Config
 
-_PRESETS = {"sun2021": "sun2021", "sun2021_b": "sun2021_b"}
+_PRESETS = {"sun2021": "sun2021", "sun2021_b": "sun2021_b", "sun2021_calibrated": "sun2021_calibrated"}
 
 
 @dataclass(frozen=True)

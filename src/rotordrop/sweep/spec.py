@@ -36,7 +36,7 @@ def parse_grid(key: str, spec: Any) -> list[Any]:
     elif isinstance(spec, str):
         parts = [p.strip() for p in spec.split(":")]
         if parts[0] == "log" and len(parts) == 4:
-            a, b, n = float(to_si(key, parts[1])), float(to_si(key, parts[2])), _count(key, parts[3])
+            a, b, n = float(_num(key, parts[1])), float(_num(key, parts[2])), _count(key, parts[3])
             if a <= 0 or b <= 0:
                 raise ValueError(f"grid {key}: log spacing needs positive ends, got {a}, {b}")
             values = list(np.geomspace(a, b, n))
@@ -95,7 +95,7 @@ class Distribution(BaseModel):
             raise ValueError(f"random {key}: use 'uniform:LOW:HIGH', 'normal:MEAN:SD' or "
                              f"'lognormal:MU:SIGMA', got {spec!r}")
         kind = parts[0]
-        conv = (lambda s: float(s)) if kind == "lognormal" else (lambda s: float(to_si(key, s)))
+        conv = (lambda s: float(s)) if kind == "lognormal" else (lambda s: float(_num(key, s)))
         return cls(kind=kind, a=conv(parts[1]), b=conv(parts[2]))
 
     def draw(self, rng: np.random.Generator) -> float:
