@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean-cache
+.PHONY: demo test validate lint bench clean-cache
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -19,12 +19,19 @@ test: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks
 	$(PY) -m pytest
 
+# The paper's claims on the calibrated preset: the full c_Tf sweep and the Monte Carlo in the
+# critical band (minutes on 2 cores), the claim table, then the assertions on the same study.
+validate: $(STAMP)
+	$(PY) -m rotordrop.validation -o validation-output
+	$(PY) -m pytest -m validation tests/validation -q
+
 lint: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks
 
 bench: $(STAMP)
 	$(PY) benchmarks/bearing.py
 	$(PY) benchmarks/touchdown.py
+	$(PY) benchmarks/sweep.py
 
 # Numba's on-disk cache does not notice edits in a callee's module: clear it after editing
 # kernels (a fresh clone has none).

@@ -112,7 +112,8 @@ def evaluate_claims(grid: pd.DataFrame, mc: pd.DataFrame) -> list[Claim]:
         "steady forward whirl speeds within 5 % of each other; Spearman correlation of c_Tf with "
         "the backward whirl speed |α̇| (mean over 0.45-0.5 s) ≥ 0.8",
         f"forward spread {spread:.1%} over {len(fw)} runs; backward ρ = {rho:.2f} over {len(bw)} runs "
-        f"(|α̇| {bws.min():.0f}-{bws.max():.0f} rad/s)" if len(bw) else "no backward run",
+        f"(α̇ over 0.45-0.5 s from {-bws.min():+.0f} to {-bws.max():+.0f} rad/s)"
+        if len(bw) else "no backward run",
         bool(spread < 0.05 and rho >= 0.8),
     ))
 

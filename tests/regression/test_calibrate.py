@@ -1,0 +1,65 @@
+"""Calibration recovers known parameters from their own metrics; the CLI writes a rerunnable case."""
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import rotordrop as rd
+from rotordrop.calibrate import Parameter, Target, calibrate, read_spec
+from rotordrop.casefile import ConfigError, read_case_file
+from rotordrop.cli import app
+
+CTF = {"auxiliary_bearing.friction_torque_coefficient": 0.1}
+
+
+def test_recovers_unbalance_and_damping(preset):
+    base = preset.with_overrides({"stop.t_end_s": 0.03})
+    truth = rd.simulate(base.with_overrides({"rotor.unbalance_kg_m": 2.2e-3,
+                                             "damping.coefficient_s": 1.5e-5})).summary
+    targets = [Target("max_normal_force_early_N", truth["max_normal_force_early_N"], 20.0, CTF),
+               Target("first_radial_contact_s", truth["first_radial_contact_s"], 1e-6, CTF)]
+    params = [Parameter("rotor.unbalance_kg_m", 5e-4, 5e-3),
+              Parameter("damping.coefficient_s", 0.25e-5, 2.5e-5)]
+    res = calibrate(base, targets, params, n_coarse=8, maxiter=20, seed=1, executor="serial")
+    assert res.values["rotor.unbalance_kg_m"] == pytest.approx(2.2e-3, rel=0.01)
+    assert res.values["damping.coefficient_s"] == pytest.approx(1.5e-5, rel=0.05)
+    assert res.loss < 0.1
+    assert len(res.history) >= 8 and res.n_runs >= 16
+    assert res.config.rotor.unbalance_kg_m == res.values["rotor.unbalance_kg_m"]
+
+
+def test_cli_writes_a_case_that_reruns(tmp_path):
+    out = tmp_path / "cal.toml"
+    r = CliRunner().invoke(app, ["calibrate", "examples/calibrate_first_impact.toml", "-o", str(out),
+                                 "--coarse", "8", "--maxiter", "10"])
+    assert r.exit_code == 0, r.output
+    cfg = rd.load_config(out)
+    assert cfg.rotor.unbalance_kg_m == pytest.approx(2.2e-3, rel=0.02)
+    assert cfg.stop.t_end_s == 0.05 and cfg.parameter_set == "sun2021_calibrated"
+    text = out.read_text()
+    assert "calibrated within [0.0005, 0.005]" in text and "target 12606.5" in text
+
+
+@pytest.mark.parametrize("section, fragment", [
+    ({}, "[calibrate] section"),
+    ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3]}}}, "[low, high]"),
+    ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3, 2e-3]}}}, "at least one target"),
+    ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3, 2e-3]},
+                    "targets": [{"metric": "x", "value": 1.0, "scale": 0.0}]}}, "must be > 0"),
+])
+def test_bad_specs(section, fragment):
+    with pytest.raises(ConfigError, match=fragment.replace("[", r"\[").replace("]", r"\]")):
+        read_spec(section)
+
+
+def test_cli_rejects_unknown_parameter(tmp_path):
+    spec = read_case_file(Path("examples/calibrate_first_impact.toml"))
+    text = Path("examples/calibrate_first_impact.toml").read_text().replace(
+        '"rotor.unbalance_kg_m" = [5e-4, 5e-3]', '"rotor.unbalnce_kg_m" = [5e-4, 5e-3]')
+    assert spec
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
+    assert r.exit_code == 2 and "rotor.unbalnce_kg_m" in r.output
+    assert not (tmp_path / "o.toml").exists()
