@@ -23,7 +23,7 @@ import numpy as np
 from ._version import __version__
 from .analysis.table import summary_row
 from .casefile import ConfigError, _toml_value
-from .config import Config
+from .config import Config, flatten_dotted
 from .runfile import atomic_write
 from .sweep import SweepSpec, sweep
 
@@ -162,8 +162,8 @@ def write_calibrated_case(result: CalibrationResult, path: str | Path, base_pres
     # case the calibration ran on, so that the file reruns exactly that parameter set.
     from .presets import load_preset
 
-    ref = dict(_flat(load_preset(base_preset).model_dump(mode="python")))
-    diff = {k: v for k, v in _flat(result.config.model_dump(mode="python"))
+    ref = dict(flatten_dotted(load_preset(base_preset).model_dump(mode="python")))
+    diff = {k: v for k, v in flatten_dotted(result.config.model_dump(mode="python"))
             if k != "parameter_set" and v is not None and ref.get(k) != v}
     bounds = {p.key: (p.low, p.high) for p in parameters}
     sections: dict[str, dict[str, Any]] = {}
@@ -182,14 +182,6 @@ def write_calibrated_case(result: CalibrationResult, path: str | Path, base_pres
     text = "\n".join(lines)
     tomllib.loads(text)  # what is written must read back
     return atomic_write(Path(path), lambda tmp: tmp.write_text(text))
-
-
-def _flat(d: dict[str, Any], prefix: str = ""):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from _flat(v, f"{prefix}{k}.")
-        else:
-            yield f"{prefix}{k}", v
 
 
 def read_spec(data: dict[str, Any]) -> tuple[list[Target], list[Parameter], dict[str, Any]]:

@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .config import SCHEMA_VERSION, Config, set_dotted
+from .config import SCHEMA_VERSION, Config, flatten_dotted, set_dotted
 from .units import UnitError, convert_tree, si_unit_of, to_si
 
 _MISSING = object()
@@ -162,7 +162,7 @@ def build_config(
             problems.append((key, value, "unknown key; allowed here: " + ", ".join(allowed)))
     if problems:
         raise ConfigError(problems)
-    for key, value in _leaves(data):
+    for key, value in flatten_dotted(data):
         if isinstance(value, float) and not math.isfinite(value):
             problems.append((key, value, "must be a finite number (NaN and infinity are not allowed)"))
     if problems:
@@ -171,14 +171,6 @@ def build_config(
         return Config.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(problems_from_validation(exc)) from None
-
-
-def _leaves(data: dict[str, Any], prefix: str = ""):
-    for k, v in data.items():
-        if isinstance(v, dict):
-            yield from _leaves(v, f"{prefix}{k}.")
-        else:
-            yield f"{prefix}{k}", v
 
 
 def load_config(

@@ -357,6 +357,15 @@ class Config(_Section):
         return json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
 
 
+def flatten_dotted(data: dict[str, Any], prefix: str = ""):
+    """(dotted key, value) of every leaf of a nested dict, depth first, in order."""
+    for k, v in data.items():
+        if isinstance(v, dict):
+            yield from flatten_dotted(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
 def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     """Set ``data[a][b][c] = value`` for key "a.b.c", refusing keys that do not exist."""
     parts = key.split(".")

@@ -21,7 +21,7 @@ import xarray as xr
 
 from ._version import __version__
 from .casefile import config_to_toml
-from .config import Config
+from .config import Config, flatten_dotted
 from .touchdown.result import Result
 
 # Global attributes that rotordrop adds on saving and takes back off on loading, so that the
@@ -40,20 +40,12 @@ def case_provenance(cfg: Config) -> dict[str, dict[str, str]]:
     if cfg.parameter_set not in available_presets():
         return {}
     prov = {k: vars(v) for k, v in preset_provenance(cfg.parameter_set).items()}
-    ref = dict(_flatten(load_preset(cfg.parameter_set).model_dump(mode="json")))
-    for key, value in _flatten(cfg.model_dump(mode="json")):
+    ref = dict(flatten_dotted(load_preset(cfg.parameter_set).model_dump(mode="json")))
+    for key, value in flatten_dotted(cfg.model_dump(mode="json")):
         if key in ref and ref[key] != value:
             prov[key] = {"kind": "case", "source": "set in the case or an override",
                          "note": f"preset value {ref[key]!r}"}
     return prov
-
-
-def _flatten(d: dict[str, Any], prefix: str = ""):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from _flatten(v, f"{prefix}{k}.")
-        else:
-            yield f"{prefix}{k}", v
 
 
 def _json(value: Any) -> str:

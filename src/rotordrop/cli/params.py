@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
 from ..casefile import ConfigError, load_config
+from ..config import flatten_dotted
 from ..schema import case_json_schema
 from ..units import si_unit_of
 from ._app import app, fail
@@ -17,18 +18,10 @@ params_app = typer.Typer(no_args_is_help=True, help="Parameter sets (presets) an
 app.add_typer(params_app, name="params")
 
 
-def _flatten(d: dict[str, Any], prefix: str = ""):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from _flatten(v, f"{prefix}{k}.")
-        else:
-            yield f"{prefix}{k}", v
-
-
 def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str, str]]:
     """Key, value, SI unit and provenance of every field of a configuration."""
     rows = []
-    for key, value in _flatten(cfg.model_dump(mode="json")):
+    for key, value in flatten_dotted(cfg.model_dump(mode="json")):
         unit = si_unit_of(key)
         p = provenance.get(key, {})
         rows.append({

@@ -95,39 +95,6 @@ def _iface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
 
 
 @njit(cache=True, error_model="numpy")
-def _geometry_active(i: int, mode: np.ndarray, p: np.ndarray) -> bool:
-    """Whether the interface's contact exists (the event function is armed)."""
-    lower_on = p[PB_LOWER_ON] == 1.0
-    if i == IF_CYL:
-        return mode[MB_RC] == 1
-    if i == IF_CYL_L:
-        return lower_on and mode[MB_RC_L] == 1
-    if i == IF_FACE:
-        return mode[MB_AC] == 1
-    if i == IF_RING:
-        return True
-    if i == IF_RING_L:
-        return lower_on
-    any_rc = mode[MB_RC] == 1 or (lower_on and mode[MB_RC_L] == 1)
-    return any_rc and (p[PB_AXIAL_LITERAL] == 1.0 or mode[MB_AC] == 0)
-
-
-@njit(cache=True, error_model="numpy")
-def _event_of(i: int) -> int:
-    if i == IF_CYL:
-        return EV_CYL
-    if i == IF_CYL_L:
-        return EV_CYL_L
-    if i == IF_FACE:
-        return EV_FACE
-    if i == IF_RING:
-        return EV_RING
-    if i == IF_RING_L:
-        return EV_RING_L
-    return EV_AX
-
-
-@njit(cache=True, error_model="numpy")
 def _iface_of_event(ev: int) -> int:
     if ev == EV_CYL:
         return IF_CYL
@@ -144,24 +111,34 @@ def _iface_of_event(ev: int) -> int:
 
 @njit(cache=True, error_model="numpy")
 def event_values_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, g: np.ndarray) -> None:
+    """The event functions, written out (this runs twice per step; ``_iface`` serves the rarer
+    event handling)."""
+    lower_on = p[PB_LOWER_ON] == 1.0
+    rc = mode[MB_RC] == 1
+    rc_l = lower_on and mode[MB_RC_L] == 1
+    ac = mode[MB_AC] == 1
     dr = o[O_R] - p[PB_CLEAR]
-    g[EV_RADIAL] = dr if mode[MB_RC] == 1 else -dr
-    if p[PB_LOWER_ON] == 1.0:
+    g[EV_RADIAL] = dr if rc else -dr
+    if lower_on:
         dr_l = o[O_R_L] - p[PB_CLEAR_L]
-        g[EV_RADIAL_L] = dr_l if mode[MB_RC_L] == 1 else -dr_l
+        g[EV_RADIAL_L] = dr_l if rc_l else -dr_l
     else:
         g[EV_RADIAL_L] = 1.0
     da = -(y[B_Z] + p[PB_GAP_A])
-    g[EV_AXIAL] = da if mode[MB_AC] == 1 else -da
-    for i in range(N_IFACE):
-        slot, margin, _, vel, _ = _iface(i, y, mode, p, o)
-        ev = _event_of(i)
-        if not _geometry_active(i, mode, p):
-            g[ev] = 1.0
-        elif mode[slot] != 0:
-            g[ev] = mode[slot] * vel
-        else:
-            g[ev] = margin
+    g[EV_AXIAL] = da if ac else -da
+    m = mode[MB_CYL]
+    g[EV_CYL] = (m * o[O_DV] if m != 0 else o[O_G_CYL]) if rc else 1.0
+    m = mode[MB_CYL_L]
+    g[EV_CYL_L] = (m * o[O_DV_L] if m != 0 else o[O_G_CYL_L]) if rc_l else 1.0
+    m = mode[MB_FACE]
+    g[EV_FACE] = (m * o[O_VE] if m != 0 else o[O_G_FACE]) if ac else 1.0
+    m = mode[MB_RING]
+    g[EV_RING] = m * y[B_BD] if m != 0 else o[O_G_RING]
+    m = mode[MB_RING_L]
+    g[EV_RING_L] = (m * y[B_BD_L] if m != 0 else o[O_G_RING_L]) if lower_on else 1.0
+    m = mode[MB_AX]
+    ax_on = (rc or rc_l) and (p[PB_AXIAL_LITERAL] == 1.0 or not ac)
+    g[EV_AX] = (m * y[B_VZ] if m != 0 else o[O_G_AX]) if ax_on else 1.0
 
 
 @njit(cache=True, error_model="numpy")

@@ -227,6 +227,19 @@ def _locate(
 
 
 @njit(cache=True, error_model="numpy")
+def _switch(ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
+            o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
+            stats: np.ndarray) -> None:
+    """Apply event ``ev`` at (t, y), then refresh the derivative, observables and events."""
+    apply_event(ev, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats, ST_NRC, ST_NAC, ST_T_RC,
+                ST_T_AC)
+    evaluate(t, y, mode, p, f, o_cur, work)
+    stats[ST_RHS] += 1.0
+    stats[ST_EVENTS] += 1.0
+    event_values(y, mode, p, o_cur, g_cur)
+
+
+@njit(cache=True, error_model="numpy")
 def integrate(
     t: float, t_stop: float, y: np.ndarray, f: np.ndarray, mode: np.ndarray, p: np.ndarray,
     atol: np.ndarray, sv: np.ndarray, n_err: int, h_state: np.ndarray, stats: np.ndarray,
@@ -317,24 +330,14 @@ def integrate(
             dt = t_ev - t
             t = t_ev
             y[:] = ys
-            apply_event(first, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats,
-                        ST_NRC, ST_NAC, ST_T_RC, ST_T_AC)
-            evaluate(t, y, mode, p, f, o_cur, work)
-            stats[ST_RHS] += 1.0
-            stats[ST_EVENTS] += 1.0
-            event_values(y, mode, p, o_cur, g_cur)
+            _switch(first, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             # Events at the same instant (both ABs of a symmetric rotor, say): after the first
             # switch their functions are already past zero and would never be seen crossing,
             # so switch them here too. A coupled change the first switch caused is settled
             # inside apply_event; what is still past zero had crossed within this step.
             for k in range(N_EVENT):
                 if k != first and g_start[k] > 0.0 and g_cur[k] <= 0.0:
-                    apply_event(k, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats,
-                                ST_NRC, ST_NAC, ST_T_RC, ST_T_AC)
-                    evaluate(t, y, mode, p, f, o_cur, work)
-                    stats[ST_RHS] += 1.0
-                    stats[ST_EVENTS] += 1.0
-                    event_values(y, mode, p, o_cur, g_cur)
+                    _switch(k, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             err_old = 1.0
         else:
             _write_outputs(t, t + h, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
