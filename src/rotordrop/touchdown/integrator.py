@@ -94,7 +94,7 @@ FAC_MIN = 0.2
 FAC_MAX = 10.0
 PI_ALPHA = 0.7 / 5.0
 PI_BETA = 0.4 / 5.0
-EVENT_XTOL = 1e-13
+EVENT_XTOL = 1e-11
 
 
 @njit(cache=True, error_model="numpy")
