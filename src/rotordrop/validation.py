@@ -13,7 +13,6 @@ import json
 import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -249,9 +248,6 @@ def _figures(grid: pd.DataFrame, mc: pd.DataFrame, out: Path) -> None:
         ax.figure.savefig(out / f"{name}.png", dpi=110, bbox_inches="tight")
         plt.close(ax.figure)
 
-
-def summary_of(claims: list[Claim]) -> dict[str, Any]:
-    return {c.number: c.passed for c in claims}
 
 
 if __name__ == "__main__":
