@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 import rotordrop as rd
 from rotordrop.calibrate import Parameter, Target, calibrate, read_spec
-from rotordrop.casefile import ConfigError, read_case_file
+from rotordrop.casefile import ConfigError
 from rotordrop.cli import app
 
 CTF = {"auxiliary_bearing.friction_torque_coefficient": 0.1}
@@ -54,10 +54,8 @@ def test_bad_specs(section, fragment):
 
 
 def test_cli_rejects_unknown_parameter(tmp_path):
-    spec = read_case_file(Path("examples/calibrate_first_impact.toml"))
     text = Path("examples/calibrate_first_impact.toml").read_text().replace(
         '"rotor.unbalance_kg_m" = [5e-4, 5e-3]', '"rotor.unbalnce_kg_m" = [5e-4, 5e-3]')
-    assert spec
     p = tmp_path / "bad.toml"
     p.write_text(text)
     r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])

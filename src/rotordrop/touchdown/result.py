@@ -20,6 +20,7 @@ def build_dataset(
 ) -> xr.Dataset:
     """Dataset on a ``time`` coordinate, CF ``units``/``long_name`` on every variable."""
     from . import layout_b as LB
+    from .rhs_b import ab_offset
 
     model_b = cfg.model == "B"
     lower = model_b and cfg.lower_bearing.enabled
@@ -38,9 +39,10 @@ def build_dataset(
             if suffix and not lower:
                 continue
             where = "upper" if not suffix else "lower"
-            data["x" + suffix] = ("time", ys[:, LB.B_X0] + h * ys[:, LB.B_PY],
+            xk, yk = ab_offset(ys[:, LB.B_X0], ys[:, LB.B_Y0], ys[:, LB.B_PX], ys[:, LB.B_PY], h)
+            data["x" + suffix] = ("time", xk,
                                   {"units": "m", "long_name": f"{where} AB-plane rotor position, x"})
-            data["y" + suffix] = ("time", ys[:, LB.B_Y0] - h * ys[:, LB.B_PX],
+            data["y" + suffix] = ("time", yk,
                                   {"units": "m", "long_name": f"{where} AB-plane rotor position, y"})
     for j, (name, unit, long) in enumerate(L.OBS_FIELDS):
         if name.startswith("margin_") or name in L.INTERNAL_OBS:

@@ -146,10 +146,21 @@ from .stick import solve_stick
 
 
 @njit(cache=True, error_model="numpy")
+def ab_offset(x0, y0, tilt_x, tilt_y, h: float):
+    """The point at signed height h of a rigid rotor: (x0 + h ψy, y0 − h ψx) (model.md Eq. 1.1).
+
+    Works on scalars (the kernel) and on arrays (the run file's AB-point channels) alike;
+    with rates in place of positions it gives the point's velocity.
+    """
+    return x0 + h * tilt_y, y0 - h * tilt_x
+
+
+@njit(cache=True, error_model="numpy")
 def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
-    """Position and velocity of the AB point at signed height h (model.md Eq. 1.1)."""
-    return (y[B_X0] + h * y[B_PY], y[B_Y0] - h * y[B_PX],
-            y[B_VX0] + h * y[B_WY], y[B_VY0] - h * y[B_WX])
+    """Position and velocity of the AB point at signed height h."""
+    x, yy = ab_offset(y[B_X0], y[B_Y0], y[B_PX], y[B_PY], h)
+    vx, vy = ab_offset(y[B_VX0], y[B_VY0], y[B_WX], y[B_WY], h)
+    return x, yy, vx, vy
 
 
 @njit(cache=True, error_model="numpy")
