@@ -36,7 +36,8 @@ def test_round_trip_is_exact(tmp_path, short_result):
         assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), name
     assert back.summary.keys() == short_result.summary.keys()
     assert all(_same(short_result.summary[k], back.summary[k]) for k in back.summary)
-    assert back.stats == short_result.stats
+    assert back.stats.keys() == short_result.stats.keys()
+    assert all(_same(short_result.stats[k], back.stats[k]) for k in back.stats)
     assert back.config == short_result.config
     assert back.termination == short_result.termination
 

@@ -19,7 +19,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events_b import apply_event_b, contact_consistency_b, event_values_b, settle_modes_b
+from .events_b import (
+    apply_event_b,
+    contact_event_rates_b,
+    contact_event_scales_b,
+    event_values_b,
+    settle_modes_b,
+)
 from .layout import (
     EV_AX,
     EV_AXIAL,
@@ -55,7 +61,11 @@ from .layout import (
     P_GAP_A,
     P_MODEL,
     S_BD,
+    S_VX,
+    S_VY,
     S_VZ,
+    S_X,
+    S_Y,
     S_Z,
 )
 from .rhs import evaluate
@@ -222,16 +232,29 @@ def settle_modes(
 
 
 @njit(cache=True, error_model="numpy")
-def contact_consistency(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray) -> bool:
-    """Clear a contact flag that geometry contradicts (a grazing contact the detector missed)."""
-    if p[P_MODEL] == MODEL_B:
-        return contact_consistency_b(y, mode, p, o)
-    changed = False
-    if mode[MD_RC] == 1 and o[O_R] < p[P_CLEAR]:
-        mode[MD_RC] = 0
-        changed = True
-    if mode[MD_AC] == 1 and -(y[S_Z] + p[P_GAP_A]) < 0.0:
-        mode[MD_AC] = 0
-        changed = True
-    return changed
+def contact_event_rates(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.ndarray) -> None:
+    """Time derivatives of the contact event functions at ``y`` (the others are left at 0).
 
+    With the values at both ends of a step they give a cubic Hermite estimate of a contact
+    function inside the step, which finds a grazing double crossing (model.md §8.2).
+    """
+    gd[:] = 0.0
+    if p[P_MODEL] == MODEL_B:
+        contact_event_rates_b(y, mode, p, gd)
+        return
+    r = np.sqrt(y[S_X] * y[S_X] + y[S_Y] * y[S_Y])
+    rdot = (y[S_X] * y[S_VX] + y[S_Y] * y[S_VY]) / r if r > 0.0 else 0.0
+    gd[EV_RADIAL] = rdot if mode[MD_RC] == 1 else -rdot
+    gd[EV_AXIAL] = -y[S_VZ] if mode[MD_AC] == 1 else y[S_VZ]
+
+
+@njit(cache=True, error_model="numpy")
+def contact_event_scales(p: np.ndarray, scale: np.ndarray) -> None:
+    """The length each contact event function is measured against (clearance, axial gap); 0 for
+    the events that are not contacts."""
+    scale[:] = 0.0
+    if p[P_MODEL] == MODEL_B:
+        contact_event_scales_b(p, scale)
+        return
+    scale[EV_RADIAL] = p[P_CLEAR]
+    scale[EV_AXIAL] = p[P_GAP_A]

@@ -66,9 +66,11 @@ from .layout_b import (
     PB_CLEAR,
     PB_CLEAR_L,
     PB_GAP_A,
+    PB_H_L,
+    PB_H_U,
     PB_LOWER_ON,
 )
-from .rhs_b import evaluate_b
+from .rhs_b import ab_point, evaluate_b
 
 N_IFACE = 6
 IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L, IF_AX = range(N_IFACE)
@@ -248,15 +250,22 @@ def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy:
 
 
 @njit(cache=True, error_model="numpy")
-def contact_consistency_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray) -> bool:
-    changed = False
-    if mode[MB_RC] == 1 and o[O_R] < p[PB_CLEAR]:
-        mode[MB_RC] = 0
-        changed = True
-    if mode[MB_RC_L] == 1 and o[O_R_L] < p[PB_CLEAR_L]:
-        mode[MB_RC_L] = 0
-        changed = True
-    if mode[MB_AC] == 1 and -(y[B_Z] + p[PB_GAP_A]) < 0.0:
-        mode[MB_AC] = 0
-        changed = True
-    return changed
+def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.ndarray) -> None:
+    """Model B's contact event rates: ṙ at each AB point, −ż at the end face, signed as g."""
+    for ev, slot, h, on in ((EV_RADIAL, MB_RC, p[PB_H_U], True),
+                            (EV_RADIAL_L, MB_RC_L, p[PB_H_L], p[PB_LOWER_ON] == 1.0)):
+        if not on:
+            continue
+        x, yy, vx, vy = ab_point(y, h)
+        r = np.sqrt(x * x + yy * yy)
+        rdot = (x * vx + yy * vy) / r if r > 0.0 else 0.0
+        gd[ev] = rdot if mode[slot] == 1 else -rdot
+    gd[EV_AXIAL] = -y[B_VZ] if mode[MB_AC] == 1 else y[B_VZ]
+
+
+@njit(cache=True, error_model="numpy")
+def contact_event_scales_b(p: np.ndarray, scale: np.ndarray) -> None:
+    scale[EV_RADIAL] = p[PB_CLEAR]
+    scale[EV_AXIAL] = p[PB_GAP_A]
+    if p[PB_LOWER_ON] == 1.0:
+        scale[EV_RADIAL_L] = p[PB_CLEAR_L]

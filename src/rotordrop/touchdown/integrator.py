@@ -8,12 +8,20 @@ Dormand & Prince 1980, as in MATLAB ``ode45`` and SciPy ``RK45``). Features:
 * Shampine's (1986) fourth-order continuous extension for output and event location;
 * events located by the Illinois variant of regula falsi on the dense output; the mode is
   changed at the event and the step restarts from there (the FSAL derivative is recomputed);
+* contact events armed at g = 0 as well as g > 0 (a lift-off located exactly at r = c must not
+  hide the next touchdown), a grazing double crossing inside one step found from the cubic
+  Hermite estimate of the contact function, and every contact flag checked against the
+  geometry after each step (a disagreement is switched through the ordinary event and counted
+  as a repair), so no contact state contradicts the geometry;
 * output resampled at a fixed rate from the dense output, with peak-hold channels that record
-  the largest |value| over every accepted step between two samples;
-* counters of accepted and rejected steps, right-hand-side calls and events.
+  the largest |value| between two samples; a local maximum of a channel is located on the dense
+  output of the two steps around it (Brent), so peaks depend neither on the output rate nor on
+  where steps end;
+* counters of accepted and rejected steps, right-hand-side calls, events, repairs and peaks.
 
-``integrate`` advances from ``t`` to ``t_stop`` and can be called again to continue (the
-Python driver does so in segments to move a progress bar).
+``integrate`` advances from ``t`` until it has passed ``t_return`` and can be called again to
+continue: the return points (progress, the whirl check) are not step ends, only ``t_final``
+is, so the numbers do not depend on how often the driver looks.
 """
 
 from __future__ import annotations
@@ -21,8 +29,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events import apply_event, contact_consistency, event_values, settle_modes
+from .events import apply_event, contact_event_rates, contact_event_scales, event_values
 from .layout import (
+    CONTACT_EVENTS,
+    EV_AXIAL,
+    EV_RADIAL,
+    EV_RADIAL_L,
     N_EVENT,
     N_OBS,
     N_PEAK,
@@ -32,19 +44,25 @@ from .layout import (
     O_IN_RC,
     O_TCONTACT,
     O_VALID,
+    O_VALID_L,
     P_F_STOP,
     P_STOP_INVALID,
     PEAK_OBS,
     ST_ACC,
     ST_EVENTS,
     ST_FN_MAX,
+    ST_GRAZING,
     ST_NAC,
     ST_NRC,
+    ST_PEAKS,
     ST_REJ,
+    ST_REPAIRS,
     ST_RHS,
     ST_STATUS,
     ST_T_AC,
     ST_T_CONTACT,
+    ST_T_INV,
+    ST_T_INV_L,
     ST_T_INVALID,
     ST_T_RC,
     STATUS_FORCE,
@@ -95,6 +113,18 @@ FAC_MAX = 10.0
 PI_ALPHA = 0.7 / 5.0
 PI_BETA = 0.4 / 5.0
 EVENT_XTOL = 1e-11
+# A grazing check refines a contact function inside a step when its Hermite estimate comes
+# within this fraction of the clearance (or axial gap) of zero.
+GRAZING_MARGIN = 1e-3
+# A candidate peak is located when the parabola through the three step points promises more
+# than this relative excess over the largest of them; the grazing search (Brent) stops at this
+# θ-tolerance.
+PEAK_EXCESS = 1e-6
+PEAK_XTOL = 1e-3
+GOLDEN = 0.3819660112501051
+# Slots of the previous-step memory ``pk_s`` (its dense output lives in pk_y, pk_K, pk_mode).
+PK_T0, PK_H, PK_THETA, PK_HAVE = 0, 1, 2, 3
+PK_VS = 4  # + N_PEAK: channel values at the step start; + 2 N_PEAK: at its end
 
 
 @njit(cache=True, error_model="numpy")
@@ -190,12 +220,12 @@ def _write_outputs(
 @njit(cache=True, error_model="numpy")
 def _locate(
     ev: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    g_lo: float, g_hi: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
-    work: np.ndarray, stats: np.ndarray,
+    g_lo: float, g_hi: float, b_hi: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray,
+    gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
 ) -> float:
-    """θ ∈ (0, 1] just past the first zero of event ``ev`` (Illinois regula falsi)."""
+    """θ ∈ (0, b_hi] just past the first zero of event ``ev`` (Illinois regula falsi)."""
     a = 0.0
-    b = 1.0
+    b = b_hi
     fa = g_lo
     fb = g_hi
     side = 0
@@ -227,6 +257,150 @@ def _locate(
 
 
 @njit(cache=True, error_model="numpy")
+def _probe(
+    kind: int, idx: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
+    work: np.ndarray, stats: np.ndarray,
+) -> float:
+    """The quantity a Brent search maximises at θ: |peak channel idx| (kind 0), or minus the
+    contact function idx (kind 1, so that its minimum is found)."""
+    dense_state(y0, K, h, theta, ys)
+    evaluate(t0 + theta * h, ys, mode, p, dys, os, work)
+    stats[ST_RHS] += 1.0
+    if kind == 0:
+        return abs(os[PEAK_OBS[idx]])
+    event_values(ys, mode, p, os, gs)
+    return -gs[idx]
+
+
+@njit(cache=True, error_model="numpy")
+def _brent_max(
+    kind: int, idx: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, lo: float, hi: float, x0: float, ys: np.ndarray, dys: np.ndarray,
+    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
+) -> tuple[float, float]:
+    """(θ, value) of the maximum of ``_probe`` on [lo, hi] (Brent 1973: golden section with
+    parabolic steps), started at x0; the ends are included as candidates."""
+    a = lo
+    b = hi
+    x = min(max(x0, lo), hi)
+    fx = _probe(kind, idx, t0, h, y0, K, mode, p, x, ys, dys, os, gs, work, stats)
+    best_x = x
+    best_f = fx
+    for xe in (lo, hi):
+        fe = _probe(kind, idx, t0, h, y0, K, mode, p, xe, ys, dys, os, gs, work, stats)
+        if fe > best_f:
+            best_x = xe
+            best_f = fe
+    # Minimise −f.
+    w = x
+    v = x
+    fw = -fx
+    fv = -fx
+    fxm = -fx
+    d = 0.0
+    e = 0.0
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        tol1 = PEAK_XTOL * (hi - lo) + 1e-12
+        tol2 = 2.0 * tol1
+        if abs(x - m) <= tol2 - 0.5 * (b - a):
+            break
+        parabolic = False
+        if abs(e) > tol1:
+            r = (x - w) * (fxm - fv)
+            q = (x - v) * (fxm - fw)
+            pp = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                pp = -pp
+            q = abs(q)
+            if abs(pp) < abs(0.5 * q * e) and pp > q * (a - x) and pp < q * (b - x):
+                e = d
+                d = pp / q
+                u = x + d
+                if u - a < tol2 or b - u < tol2:
+                    d = tol1 if x < m else -tol1
+                parabolic = True
+        if not parabolic:
+            e = (a - x) if x >= m else (b - x)
+            d = GOLDEN * e
+        u = x + d if abs(d) >= tol1 else x + (tol1 if d > 0.0 else -tol1)
+        u = min(max(u, lo), hi)
+        fu = -_probe(kind, idx, t0, h, y0, K, mode, p, u, ys, dys, os, gs, work, stats)
+        if -fu > best_f:
+            best_f = -fu
+            best_x = u
+        if fu <= fxm:
+            if u >= x:
+                a = x
+            else:
+                b = x
+            v = w
+            fv = fw
+            w = x
+            fw = fxm
+            x = u
+            fxm = fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu <= fw or w == x:
+                v = w
+                fv = fw
+                w = u
+                fw = fu
+            elif fu <= fv or v == x or v == w:
+                v = u
+                fv = fu
+    return best_x, best_f
+
+
+@njit(cache=True, error_model="numpy")
+def _grazing(
+    k: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
+    g0: float, g1: float, d0: float, d1: float, margin: float, ys: np.ndarray, dys: np.ndarray,
+    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
+) -> float:
+    """θ of a contact change of event ``k`` inside a step whose ends are both on the positive
+    side (a graze), or 2.0 if there is none.
+
+    The cubic Hermite g(θ) from the end values and rates says where the minimum is; only when it
+    comes within ``margin`` of zero is the true contact function searched on the dense output.
+    """
+    if not (d0 < 0.0 and d1 > 0.0):
+        return 2.0
+    # Hermite basis on [0, 1] with slopes h·ġ; the derivative is a quadratic in θ.
+    m0 = h * d0
+    m1 = h * d1
+    a2 = 6.0 * g0 + 3.0 * m0 - 6.0 * g1 + 3.0 * m1
+    a1 = -6.0 * g0 - 4.0 * m0 + 6.0 * g1 - 2.0 * m1
+    a0 = m0
+    th = -a0 / a1 if a2 == 0.0 else 0.5
+    if a2 != 0.0:
+        disc = a1 * a1 - 4.0 * a2 * a0
+        if disc < 0.0:
+            disc = 0.0
+        sq = np.sqrt(disc)
+        r1 = (-a1 - sq) / (2.0 * a2)
+        r2 = (-a1 + sq) / (2.0 * a2)
+        th = r1 if 0.0 < r1 < 1.0 else r2
+    th = min(max(th, 0.0), 1.0)
+    t2 = th * th
+    t3 = t2 * th
+    g_est = ((2.0 * t3 - 3.0 * t2 + 1.0) * g0 + (t3 - 2.0 * t2 + th) * m0
+             + (-2.0 * t3 + 3.0 * t2) * g1 + (t3 - t2) * m1)
+    if g_est > margin:
+        return 2.0
+    th_min, neg = _brent_max(1, k, t, h, y, K, mode, p, 0.0, 1.0, th, ys, dys, os, gs, work, stats)
+    if -neg > 0.0:
+        return 2.0
+    return _locate(k, t, h, y, K, mode, p, g0, -neg, th_min, ys, dys, os, gs, work, stats)
+
+
+@njit(cache=True, error_model="numpy")
 def _switch(ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
             o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
             stats: np.ndarray) -> None:
@@ -240,16 +414,218 @@ def _switch(ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f
 
 
 @njit(cache=True, error_model="numpy")
-def integrate(
-    t: float, t_stop: float, y: np.ndarray, f: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    atol: np.ndarray, sv: np.ndarray, n_err: int, h_state: np.ndarray, stats: np.ndarray,
-    out_y: np.ndarray, out_o: np.ndarray, out_mode: np.ndarray, out_peak: np.ndarray,
-    ptr: np.ndarray, peak: np.ndarray, o_cur: np.ndarray, g_cur: np.ndarray,
-) -> float:
-    """Advance (t, y, f, mode) to ``t_stop`` in place; returns the time reached.
+def _repair_contacts(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
+                     o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
+                     stats: np.ndarray) -> None:
+    """Switch every contact flag that the geometry contradicts (its function below zero).
 
-    ``h_state`` = [proposed step, previous error norm]; ``o_cur`` and ``g_cur`` hold the
-    observables and event values at (t, y). ``stats[ST_STATUS]`` ≠ 0 ends the run early.
+    The located events keep flags right; this catches what a crossing test cannot see (a
+    function that was already on the wrong side), through the ordinary event so that onsets
+    are counted and friction starts in the right state."""
+    for _ in range(4):
+        changed = False
+        for k in CONTACT_EVENTS:
+            if g_cur[k] < 0.0:
+                _switch(k, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
+                stats[ST_REPAIRS] += 1.0
+                changed = True
+        if not changed:
+            return
+
+
+@njit(cache=True, error_model="numpy")
+def _record_peak(j: int, t_pk: float, v: float, out_peak: np.ndarray, peak: np.ndarray,
+                 ptr: np.ndarray, dt_out: float, stats: np.ndarray) -> None:
+    """Put a located peak into the peak-hold sample whose interval (t_{k−1}, t_k] holds it."""
+    k = int(np.ceil(t_pk / dt_out - 1e-9))
+    if k < ptr[0]:
+        if v > out_peak[k, j]:
+            out_peak[k, j] = v
+    elif v > peak[j]:
+        peak[j] = v
+    if PEAK_OBS[j] == O_FN and v > stats[ST_FN_MAX]:
+        stats[ST_FN_MAX] = v
+
+
+@njit(cache=True, error_model="numpy")
+def _vertex(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) -> tuple[float, float]:
+    """Vertex (time, height) of the parabola through three points; (t1, v1) if it is not a
+    maximum inside [t0, t2]."""
+    d1 = (v1 - v0) / (t1 - t0) if t1 > t0 else 0.0
+    d2 = (v2 - v1) / (t2 - t1) if t2 > t1 else 0.0
+    curv = (d2 - d1) / (t2 - t0) if t2 > t0 else 0.0
+    if curv >= 0.0:
+        return t1, v1
+    t_v = 0.5 * (t0 + t1) - d1 / (2.0 * curv)
+    if not (t0 <= t_v <= t2):
+        return t1, v1
+    return t_v, v1 + (t_v - t1) * (d1 + curv * (t_v - t0))
+
+
+@njit(cache=True, error_model="numpy")
+def _sample_step(
+    side: int, ta: float, ha: float, tha: float, pk_y: np.ndarray, pk_K: np.ndarray,
+    pk_mode: np.ndarray, tb: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray,
+    mode: np.ndarray, p: np.ndarray, tq: np.ndarray, vq: np.ndarray, ys: np.ndarray,
+    dys: np.ndarray, os: np.ndarray, work: np.ndarray, stats: np.ndarray,
+) -> None:
+    """Every peak channel at the three quarter points of the previous (side 0) or this step."""
+    for i in range(1, 4):
+        if side == 0:
+            dense_state(pk_y, pk_K, ha, 0.25 * i * tha, ys)
+            evaluate(tq[i], ys, pk_mode, p, dys, os, work)
+        else:
+            dense_state(y, K, h, 0.25 * i * theta_end, ys)
+            evaluate(tq[5 + i], ys, mode, p, dys, os, work)
+        for jj in range(N_PEAK):
+            vq[5 * side + i, jj] = abs(os[PEAK_OBS[jj]])
+    stats[ST_RHS] += 3.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _peak_candidate(v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+    """Whether any channel rose over the previous step and falls over this one (cheap test)."""
+    if pk_s[PK_HAVE] == 0.0:
+        return False
+    for j in range(N_PEAK):
+        va = pk_s[PK_VS + j]
+        vb = pk_s[PK_VS + N_PEAK + j]
+        if vb >= va and v_end[j] <= v_start[j] and (vb > va or v_start[j] > v_end[j]):
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def _locate_peaks(
+    t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
+    pk_mode: np.ndarray, pk_s: np.ndarray, out_peak: np.ndarray, peak: np.ndarray,
+    ptr: np.ndarray, dt_out: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray,
+    work: np.ndarray, stats: np.ndarray, tq: np.ndarray, vq: np.ndarray,
+) -> None:
+    """Locate the local maxima of the peak channels at the junction of the previous and this step.
+
+    A channel that rose over the previous step and falls over this one peaks inside the two
+    steps. When the parabola through the three step points promises more than ``PEAK_EXCESS``
+    over the largest of them, the dense output is sampled at quarter steps (one set of
+    evaluations for every channel), and each channel's maximum is taken as the largest of those
+    samples and of one evaluation at the vertex of the parabola through its largest sample and
+    its neighbours. Every value recorded is one the model takes, so a peak is never overstated.
+    (A step that spans more than a quarter of the channel's pulse is already cut down by the
+    step cap in contact, a tenth of the local contact period.)
+    """
+    if pk_s[PK_HAVE] == 0.0:
+        return
+    ta = pk_s[PK_T0]
+    ha = pk_s[PK_H]
+    tha = pk_s[PK_THETA]
+    tb = t
+    tc = t + theta_end * h
+    n_q = 0
+    have = (False, False)
+    for j in range(N_PEAK):
+        va = pk_s[PK_VS + j]
+        vb_prev = pk_s[PK_VS + N_PEAK + j]
+        vs = v_start[j]
+        vc = v_end[j]
+        if not (vb_prev >= va and vc <= vs and (vb_prev > va or vs > vc)):
+            continue
+        vb = max(vb_prev, vs)
+        if vb <= 0.0:
+            continue
+        t_v, v_v = _vertex(ta, va, tb, vb, tc, vc)
+        if v_v - vb <= PEAK_EXCESS * vb:
+            continue
+        if n_q == 0:
+            for i in range(5):
+                tq[i] = ta + 0.25 * i * tha * ha
+                tq[5 + i] = tb + 0.25 * i * theta_end * h
+            for jj in range(N_PEAK):
+                vq[0, jj] = pk_s[PK_VS + jj]
+                vq[4, jj] = pk_s[PK_VS + N_PEAK + jj]
+                vq[5, jj] = v_start[jj]
+                vq[9, jj] = v_end[jj]
+        n_q += 1
+        # Ten points over the two steps: each step's ends (the junction twice, each in its own
+        # step's mode) and three interior points, sampled once for every channel and only on the
+        # side the maximum can be on.
+        side = 0 if t_v < tb else 1
+        for _ in range(2):
+            if not have[side]:
+                have = (True, have[1]) if side == 0 else (have[0], True)
+                _sample_step(side, ta, ha, tha, pk_y, pk_K, pk_mode, tb, h, theta_end, y, K, mode,
+                             p, tq, vq, ys, dys, os, work, stats)
+            i_best = -1
+            for i in range(10):
+                if have[i // 5] or i % 5 == 0 or i % 5 == 4:
+                    if i_best < 0 or vq[i, j] > vq[i_best, j]:
+                        i_best = i
+            if (i_best == 4 or i_best == 5) and not have[1 - side]:
+                side = 1 - side  # the maximum sits on the junction: look across it too
+                continue
+            break
+        best_v = vq[i_best, j]
+        best_t = tq[i_best]
+        lo = i_best - 1
+        hi = i_best + 1
+        if i_best == 4:
+            hi = 6
+        elif i_best == 5:
+            lo = 3
+        ok = 0 <= lo and hi <= 9 and (have[lo // 5] or lo % 5 in (0, 4)) and (
+            have[hi // 5] or hi % 5 in (0, 4))
+        if ok:
+            t_v, v_v = _vertex(tq[lo], vq[lo, j], tq[i_best], vq[i_best, j], tq[hi], vq[hi, j])
+            if v_v - best_v > PEAK_EXCESS * best_v:
+                if t_v < tb or (t_v == tb and i_best <= 4):
+                    dense_state(pk_y, pk_K, ha, (t_v - ta) / ha, ys)
+                    evaluate(t_v, ys, pk_mode, p, dys, os, work)
+                else:
+                    dense_state(y, K, h, (t_v - tb) / h, ys)
+                    evaluate(t_v, ys, mode, p, dys, os, work)
+                stats[ST_RHS] += 1.0
+                v = abs(os[PEAK_OBS[j]])
+                if v > best_v:
+                    best_v = v
+                    best_t = t_v
+        _record_peak(j, best_t, best_v, out_peak, peak, ptr, dt_out, stats)
+    if n_q > 0:
+        stats[ST_PEAKS] += 1.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _remember_step(
+    t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
+    pk_mode: np.ndarray, pk_s: np.ndarray,
+) -> None:
+    pk_y[:] = y
+    pk_K[:, :] = K
+    pk_mode[:] = mode
+    pk_s[PK_T0] = t
+    pk_s[PK_H] = h
+    pk_s[PK_THETA] = theta_end
+    pk_s[PK_HAVE] = 1.0
+    for j in range(N_PEAK):
+        pk_s[PK_VS + j] = v_start[j]
+        pk_s[PK_VS + N_PEAK + j] = v_end[j]
+
+
+@njit(cache=True, error_model="numpy")
+def integrate(
+    t: float, t_return: float, t_final: float, y: np.ndarray, f: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, atol: np.ndarray, sv: np.ndarray, n_err: int, h_state: np.ndarray,
+    stats: np.ndarray, out_y: np.ndarray, out_o: np.ndarray, out_mode: np.ndarray,
+    out_peak: np.ndarray, ptr: np.ndarray, peak: np.ndarray, o_cur: np.ndarray,
+    g_cur: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray, pk_mode: np.ndarray,
+    pk_s: np.ndarray,
+) -> float:
+    """Advance (t, y, f, mode) in place until t ≥ ``t_return``; returns the time reached.
+
+    Steps end where the error control puts them and at ``t_final`` only. ``h_state`` =
+    [proposed step, previous error norm, 1 if the last attempt was rejected]; ``o_cur`` and
+    ``g_cur`` hold the observables and event values at (t, y); ``pk_*`` remember the last
+    accepted step for the peak search. ``stats[ST_STATUS]`` ≠ 0 ends the run early.
     """
     n = y.size
     K = np.empty((7, n))
@@ -257,12 +633,23 @@ def integrate(
     ynew = np.empty(n)
     ys = np.empty(n)
     dys = np.empty(n)
-    o_new = np.empty(N_OBS)
-    os = np.empty(N_OBS)
+    yq = np.empty(n)
+    dyq = np.empty(n)
+    o_new = np.zeros(N_OBS)  # zeros: a model leaves the observables it lacks untouched
+    os = np.zeros(N_OBS)
+    oq = np.zeros(N_OBS)
     g_new = np.empty(N_EVENT)
     g_start = np.empty(N_EVENT)
     gs = np.empty(N_EVENT)
+    gd_cur = np.empty(N_EVENT)
+    gd_new = np.empty(N_EVENT)
+    scale = np.empty(N_EVENT)
+    v_start = np.empty(N_PEAK)
+    v_end = np.empty(N_PEAK)
+    tq = np.empty(10)
+    vq = np.empty((10, N_PEAK))
     work = np.zeros(N_WORK)
+    contact_event_scales(p, scale)
     rtol = sv[SV_RTOL]
     h_min = sv[SV_HMIN]
     dt_out = sv[SV_OUT_DT]
@@ -270,9 +657,10 @@ def integrate(
     f_stop = p[P_F_STOP]
     h = h_state[0]
     err_old = h_state[1]
-    rejected_last = False
+    rejected_last = h_state[2] != 0.0
+    contact_event_rates(y, mode, p, gd_cur)
 
-    while t < t_stop:
+    while t < t_return and t < t_final:
         if stats[ST_ACC] + stats[ST_REJ] >= max_steps:
             stats[ST_STATUS] = STATUS_MAX_STEPS
             break
@@ -284,8 +672,8 @@ def integrate(
                 h_max = min(h_max, sv[SV_FRAC] * 2.0 * np.pi * np.sqrt(o_cur[O_TCONTACT]))
         h = min(h, h_max)
         last = False
-        if t + h >= t_stop:
-            h = t_stop - t
+        if t + h >= t_final:
+            h = t_final - t
             last = True
         if h < h_min:
             stats[ST_STATUS] = STATUS_UNDERFLOW
@@ -309,24 +697,50 @@ def integrate(
             rejected_last = True
             continue
 
-        # Accepted. Look for events between t and t + h.
+        # Accepted. Look for events between t and t + h: sign changes at the ends (a contact
+        # function armed at exactly zero too), then grazing double crossings of the contacts.
         event_values(ynew, mode, p, o_new, g_new)
+        contact_event_rates(ynew, mode, p, gd_new)
         first = -1
         theta_first = 2.0
         for k in range(N_EVENT):
-            if g_cur[k] > 0.0 and g_new[k] <= 0.0:
-                th = _locate(k, t, h, y, K, mode, p, g_cur[k], g_new[k], ys, dys, os, gs, work,
-                             stats)
+            crossed = g_cur[k] > 0.0 and g_new[k] <= 0.0
+            if not crossed and scale[k] > 0.0 and g_cur[k] == 0.0 and g_new[k] < 0.0:
+                crossed = True
+            if crossed:
+                th = _locate(k, t, h, y, K, mode, p, g_cur[k], g_new[k], 1.0, ys, dys, os, gs,
+                             work, stats)
                 if th < theta_first:
                     theta_first = th
                     first = k
+            elif (scale[k] > 0.0 and g_cur[k] > 0.0 and g_new[k] > 0.0 and gd_cur[k] < 0.0
+                  and gd_new[k] > 0.0):
+                th = _grazing(k, t, h, y, K, mode, p, g_cur[k], g_new[k], gd_cur[k], gd_new[k],
+                              GRAZING_MARGIN * scale[k], ys, dys, os, gs, work, stats)
+                if th < theta_first:
+                    theta_first = th
+                    first = k
+                    stats[ST_GRAZING] += 1.0
         stats[ST_ACC] += 1.0
+        for j in range(N_PEAK):
+            v_start[j] = abs(o_cur[PEAK_OBS[j]])
         if first >= 0:
             g_start[:] = g_cur
             t_ev = t + theta_first * h
             _write_outputs(t, t_ev, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
                            ptr, dt_out, ys, dys, os, work, stats, False)
+            # The channels at the event in the step's own mode end this step's peak record.
             dense_state(y, K, h, theta_first, ys)
+            evaluate(t_ev, ys, mode, p, dys, os, work)
+            stats[ST_RHS] += 1.0
+            for j in range(N_PEAK):
+                v_end[j] = abs(os[PEAK_OBS[j]])
+            if _peak_candidate(v_start, v_end, pk_s):
+                _locate_peaks(t, h, theta_first, y, K, mode, p, v_start, v_end, pk_y, pk_K,
+                              pk_mode, pk_s, out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats,
+                              tq, vq)
+            _remember_step(t, h, theta_first, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode,
+                           pk_s)
             dt = t_ev - t
             t = t_ev
             y[:] = ys
@@ -342,15 +756,18 @@ def integrate(
         else:
             _write_outputs(t, t + h, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
                            ptr, dt_out, ys, dys, os, work, stats, True)
+            for j in range(N_PEAK):
+                v_end[j] = abs(o_new[PEAK_OBS[j]])
+            if _peak_candidate(v_start, v_end, pk_s):
+                _locate_peaks(t, h, 1.0, y, K, mode, p, v_start, v_end, pk_y, pk_K, pk_mode, pk_s,
+                              out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats, tq, vq)
+            _remember_step(t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             dt = h
-            t = t_stop if last else t + h
+            t = t_final if last else t + h
             y[:] = ynew
             f[:] = K[6]
             o_cur[:] = o_new
-            if contact_consistency(y, mode, p, o_cur):
-                settle_modes(t, y, mode, p, f, o_cur, work)
-                evaluate(t, y, mode, p, f, o_cur, work)
-            event_values(y, mode, p, o_cur, g_cur)
+            g_cur[:] = g_new
             # PI step-size control.
             e = max(err, 1e-10)
             fac = SAFETY * e ** (-PI_ALPHA) * err_old**PI_BETA
@@ -360,16 +777,25 @@ def integrate(
             if not last:
                 h *= fac
             err_old = max(err, 1e-4)
+        if first >= 0 or g_cur[EV_RADIAL] < 0.0 or g_cur[EV_AXIAL] < 0.0 or g_cur[EV_RADIAL_L] < 0.0:
+            _repair_contacts(t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
+            contact_event_rates(y, mode, p, gd_cur)
+        else:
+            gd_cur[:] = gd_new
         rejected_last = False
 
         # Run-time bookkeeping and stop rules.
         for j in range(N_PEAK):
-            v = abs(o_cur[PEAK_OBS[j]])
+            v = max(abs(o_cur[PEAK_OBS[j]]), v_end[j])
             if v > peak[j]:
                 peak[j] = v
         if o_cur[O_FN] > stats[ST_FN_MAX]:
             stats[ST_FN_MAX] = o_cur[O_FN]
-        if o_cur[O_VALID] == 0.0:
+        if o_cur[O_VALID] == 0.0 and stats[ST_T_INV] < 0.0:
+            stats[ST_T_INV] = t
+        if o_cur[O_VALID_L] == 0.0 and stats[ST_T_INV_L] < 0.0:
+            stats[ST_T_INV_L] = t
+        if o_cur[O_VALID] == 0.0 or o_cur[O_VALID_L] == 0.0:
             stats[ST_T_INVALID] += dt
             if p[P_STOP_INVALID] == 1.0:
                 stats[ST_STATUS] = STATUS_INVALID
@@ -380,12 +806,12 @@ def integrate(
             stats[ST_STATUS] = STATUS_FORCE
             break
 
-    if stats[ST_STATUS] == STATUS_RUNNING and t >= t_stop:
-        # Close the segment with the sample at t_stop, if it falls on the output grid.
+    if stats[ST_STATUS] == STATUS_RUNNING and t >= t_final:
+        # Close the run with the sample at t_final, if it falls on the output grid.
         K[:, :] = 0.0
         _write_outputs(t, t, 1.0, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak, ptr,
                        dt_out, ys, dys, os, work, stats, True)
     h_state[0] = h
     h_state[1] = err_old
+    h_state[2] = 1.0 if rejected_last else 0.0
     return t
-

@@ -30,12 +30,13 @@ STATE_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("energy_ring_friction", "J", "energy dissipated between inner and outer ring"),
     ("energy_damping", "J", "energy dissipated by contact damping"),
     ("work_unbalance", "J", "work done on the rotor by the unbalance force"),
+    ("work_contact_elastic", "J", "work of the elastic contact forces (energy stored in the AB)"),
 )
 N_STATE = len(STATE_FIELDS)
 N_ERR = 10  # x … inner_ring_speed are error-controlled; the rest are quadratures
 
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_TH, S_OM, S_BE, S_BD = range(10)
-S_AL, S_ECYL, S_EAX, S_EFACE, S_ERING, S_EDAMP, S_WU = range(10, 17)
+S_AL, S_ECYL, S_EAX, S_EFACE, S_ERING, S_EDAMP, S_WU, S_WEL = range(10, 18)
 
 # The first three entries are shared by every model's parameter table (the integrator reads
 # them without knowing the model).
@@ -133,6 +134,7 @@ OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("radial_stiffness_lower", "N m-1", "lower AB: linearised radial contact stiffness"),
     ("margin_cylinder_lower", "N", "lower AB: stick margin of the cylinder friction"),
     ("margin_ring_lower", "N m", "lower AB: stick margin of the ring torque"),
+    ("valid_lower", "1", "lower AB: 1 while its bearing model is within its range"),
 )
 N_OBS = len(OBS_FIELDS)
 (
@@ -140,15 +142,16 @@ N_OBS = len(OBS_FIELDS)
     O_QMAX, O_VALID, O_KR, O_KA, O_G_CYL, O_G_FACE, O_G_RING, O_G_AX,
     O_TCONTACT, O_IN_CONTACT, O_IN_RC,
     O_FN_L, O_FN_EL_L, O_FF_L, O_TR_L, O_TIE_L, O_DR_L, O_DV_L, O_R_L, O_AD_L, O_QMAX_L, O_KR_L,
-    O_G_CYL_L, O_G_RING_L,
+    O_G_CYL_L, O_G_RING_L, O_VALID_L,
 ) = range(N_OBS)
 # Observables that are bookkeeping for the integrator, not run-file variables.
 INTERNAL_OBS = frozenset({"in_contact", "in_radial_contact", "contact_mass_stiffness"})
 LOWER_OBS = frozenset(name for name, _, _ in OBS_FIELDS if name.endswith("_lower"))
 
-# Peak-hold channels: the maximum of |obs| between output samples, so that windowed maxima are
-# taken over every accepted step, not only over the resampled output.
-PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX, O_FN_L, O_FF_L, O_DR_L, O_QMAX_L)
+# Peak-hold channels: the maximum of |obs| between output samples, located on the dense output
+# of every accepted step (the integrator's peak search), so that windowed maxima depend neither
+# on the output rate nor on where the steps happen to end.
+PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX, O_DA, O_FN_L, O_FF_L, O_DR_L, O_QMAX_L)
 PEAK_FIELDS: tuple[tuple[str, str, str], ...] = tuple(
     (f"{OBS_FIELDS[i][0]}_peak", OBS_FIELDS[i][1], f"peak of |{OBS_FIELDS[i][0]}| since the last sample")
     for i in PEAK_OBS
@@ -159,6 +162,9 @@ N_PEAK = len(PEAK_OBS)
 N_EVENT = 9
 EV_RADIAL, EV_AXIAL, EV_CYL, EV_FACE, EV_RING, EV_AX, EV_RADIAL_L, EV_CYL_L, EV_RING_L = range(N_EVENT)
 N_EVENT_A = 6
+# The events whose function is a signed penetration (contact on/off): they are armed at g = 0,
+# checked for a grazing double crossing inside a step, and repaired from the geometry.
+CONTACT_EVENTS = (EV_RADIAL, EV_AXIAL, EV_RADIAL_L)
 EVENT_NAMES = ("radial_contact", "axial_contact", "cylinder_stick_slip", "face_stick_slip",
                "ring_stick_slip", "axial_stick_slip", "radial_contact_lower",
                "cylinder_stick_slip_lower", "ring_stick_slip_lower")
@@ -178,11 +184,17 @@ STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("max_normal_force_N", "largest normal force at any accepted step"),
     ("n_radial_contacts_lower", "lower AB: radial contact onsets (model B)"),
     ("first_radial_contact_lower_s", "lower AB: time of the first radial contact (model B)"),
+    ("first_out_of_validity_s", "first step end outside the bearing model's range (AB / upper AB)"),
+    ("first_out_of_validity_lower_s", "lower AB: first step end outside its model's range"),
+    ("n_contact_repairs", "contact flags set from the geometry after a step (a missed crossing)"),
+    ("n_grazing_contacts", "contact changes found inside a step whose ends agree (grazing)"),
+    ("n_peaks_located", "peaks of the peak-hold channels located on the dense output"),
 )
 N_STAT = len(STAT_FIELDS)
 (
     ST_ACC, ST_REJ, ST_RHS, ST_EVENTS, ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_T_INVALID,
-    ST_T_CONTACT, ST_STATUS, ST_FN_MAX, ST_NRC_L, ST_T_RC_L,
+    ST_T_CONTACT, ST_STATUS, ST_FN_MAX, ST_NRC_L, ST_T_RC_L, ST_T_INV, ST_T_INV_L, ST_REPAIRS,
+    ST_GRAZING, ST_PEAKS,
 ) = range(N_STAT)
 
 STATUS_RUNNING, STATUS_MAX_STEPS, STATUS_UNDERFLOW, STATUS_NAN, STATUS_FORCE, STATUS_INVALID = (

@@ -39,12 +39,13 @@ STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("energy_ring_friction", "J", "energy dissipated between inner and outer rings"),
     ("energy_damping", "J", "energy dissipated by contact damping"),
     ("work_unbalance", "J", "work done on the rotor by the unbalance"),
+    ("work_contact_elastic", "J", "work of the elastic contact forces (energy stored in the ABs)"),
 )
 N_STATE_B = len(STATE_FIELDS_B)
 N_ERR_B = 16  # x0 … inner_ring_speed_lower are error-controlled; the rest are quadratures
 (
     B_X0, B_Y0, B_PX, B_PY, B_VX0, B_VY0, B_WX, B_WY, B_Z, B_VZ, B_TH, B_OM, B_BE, B_BD,
-    B_BE_L, B_BD_L, B_AL, B_AL_L, B_ECYL, B_EAX, B_EFACE, B_ERING, B_EDAMP, B_WU,
+    B_BE_L, B_BD_L, B_AL, B_AL_L, B_ECYL, B_EAX, B_EFACE, B_ERING, B_EDAMP, B_WU, B_WEL,
 ) = range(N_STATE_B)
 
 PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (

@@ -94,12 +94,14 @@ class Result:
         y_end: np.ndarray, wall_time_s: float,
     ) -> Result:
         stats = {name: float(stats_arr[i]) for i, (name, _) in enumerate(L.STAT_FIELDS)}
-        for k in ("first_radial_contact_s", "first_axial_contact_s", "first_radial_contact_lower_s"):
+        for k in ("first_radial_contact_s", "first_axial_contact_s", "first_radial_contact_lower_s",
+                  "first_out_of_validity_s", "first_out_of_validity_lower_s"):
             if stats[k] < 0.0:
                 stats[k] = float("nan")
         if not (cfg.model == "B" and cfg.lower_bearing.enabled):
             stats.pop("n_radial_contacts_lower")
             stats.pop("first_radial_contact_lower_s")
+            stats.pop("first_out_of_validity_lower_s")
         stats["wall_time_s"] = float(wall_time_s)
         stats["t_reached_s"] = float(t_end)
         stats.pop("status")

@@ -48,6 +48,7 @@ from .layout import (
     O_TIE,
     O_TR,
     O_VALID,
+    O_VALID_L,
     O_VE,
     P_AXIAL_LITERAL,
     P_BREAKAWAY,
@@ -87,6 +88,7 @@ from .layout import (
     S_VX,
     S_VY,
     S_VZ,
+    S_WEL,
     S_WU,
     S_X,
     S_Y,
@@ -282,6 +284,7 @@ def evaluate(
     dy[S_ERING] = -Tr * bd
     dy[S_EDAMP] = (Fn - Fn_el) * rdot - (Fz - Fz_el) * vz
     dy[S_WU] = Fux * vx + Fuy * vy
+    dy[S_WEL] = Fn_el * rdot - Fz_el * vz
 
     o[O_FN] = Fn
     o[O_FN_EL] = Fn_el
@@ -299,6 +302,7 @@ def evaluate(
     o[O_AD] = alpha_dot
     o[O_QMAX] = qmax
     o[O_VALID] = valid
+    o[O_VALID_L] = 1.0
     o[O_KR] = kr
     o[O_KA] = ka
     # Step cap of the integrator: a fraction of the local contact period (model.md §8.1).

@@ -58,6 +58,7 @@ from .layout import (
     O_TR,
     O_TR_L,
     O_VALID,
+    O_VALID_L,
     O_VE,
 )
 from .layout_b import (
@@ -79,6 +80,7 @@ from .layout_b import (
     B_VX0,
     B_VY0,
     B_VZ,
+    B_WEL,
     B_WU,
     B_WX,
     B_WY,
@@ -414,6 +416,7 @@ def evaluate_b(
     dy[B_ERING] = -Tru * y[B_BD] - Trl * y[B_BD_L]
     dy[B_EDAMP] = (Fn0 - Fe0) * rd0 + (Fn1 - Fe1) * rd1 - (Fz - Fz_el) * vz
     dy[B_WU] = Fsx * y[B_VX0] + Fsy * y[B_VY0] + Mcx * wx + Mcy * wy
+    dy[B_WEL] = Fe0 * rd0 + Fe1 * rd1 - Fz_el * vz
 
     # ---- observables: the upper AB in model A's slots, the lower in the *_lower slots --------------
     o[O_FN] = Fn0
@@ -431,7 +434,8 @@ def evaluate_b(
     o[O_R] = r0
     o[O_AD] = ad0
     o[O_QMAX] = q0
-    o[O_VALID] = min(val0, val1)
+    o[O_VALID] = val0
+    o[O_VALID_L] = val1
     o[O_KR] = kr0
     o[O_KA] = ka
     o[O_FN_L] = Fn1

@@ -1,4 +1,5 @@
-"""Python driver: validate, pack, integrate in segments (progress), classify, package a Result."""
+"""Python driver: validate, pack, integrate (returning for progress and the whirl check), classify,
+package a Result."""
 
 from __future__ import annotations
 
@@ -32,8 +33,9 @@ ProgressCallback = Callable[[float, float], Any]
 def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) -> Result:
     """Simulate one touchdown. Termination is a value (``Result.termination``), not an exception.
 
-    ``progress`` is a callable ``(t_now, t_end)`` called after every segment, or ``True`` for a
-    tqdm bar over simulated time.
+    ``progress`` is a callable ``(t_now, t_end)`` called ``solver.segments`` times over the run,
+    or ``True`` for a tqdm bar over simulated time. The kernel returns to Python at those points
+    (and at the whirl check) without ending a step there, so neither changes a number.
     """
     if not isinstance(cfg, Config):
         raise TypeError("cfg must be a rotordrop Config (see rotordrop.load_preset)")
@@ -60,6 +62,8 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     stats[L.ST_T_RC] = -1.0
     stats[L.ST_T_AC] = -1.0
     stats[L.ST_T_RC_L] = -1.0
+    stats[L.ST_T_INV] = -1.0
+    stats[L.ST_T_INV_L] = -1.0
     f = np.zeros(n_state)
     o_cur = np.zeros(L.N_OBS)
     g_cur = np.zeros(L.N_EVENT)
@@ -68,13 +72,18 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     settle_modes(0.0, y, mode, p, f, o_cur, work)
     evaluate(0.0, y, mode, p, f, o_cur, work)
     event_values(y, mode, p, o_cur, g_cur)
-    h_state = np.array([cfg.solver.first_step_s, 1.0])
+    h_state = np.array([cfg.solver.first_step_s, 1.0, 0.0])
+    # The last accepted step (dense output and peak channels) for the peak search.
+    pk_y = np.zeros(n_state)
+    pk_K = np.zeros((7, n_state))
+    pk_mode = np.zeros_like(mode)
+    pk_s = np.zeros(4 + 2 * L.N_PEAK)
 
-    bounds = list(np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:])
+    returns = np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:]
     check_t = cfg.stop.whirl_check_time_s
     check = cfg.stop.stop_on_backward_whirl and check_t < t_end
-    if check:
-        bounds = sorted(set([*bounds, check_t]))
+    # The whirl check is a step end (the paper stops *at* 0.5 s); the progress points are not.
+    stops = [check_t, t_end] if check else [t_end]
     bar = None
     if progress is True:
         from tqdm.auto import tqdm
@@ -83,23 +92,27 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     t = 0.0
     termination = "completed"
     t_kernel = 0.0
-    for tb in bounds:
-        tk = time.perf_counter()
-        t = integrate(t, tb, y, f, mode, p, atol, sv, n_err, h_state, stats, out_y, out_o,
-                      out_mode, out_peak, ptr, peak, o_cur, g_cur)
-        t_kernel += time.perf_counter() - tk
-        if bar is not None:
-            bar.update(t - bar.n)
-        elif callable(progress):
-            progress(t, t_end)
-        status = int(stats[L.ST_STATUS])
-        if status != L.STATUS_RUNNING:
-            termination = TERMINATION_BY_STATUS[status]
+    for t_stop in stops:
+        while t < t_stop and termination == "completed":
+            i_ret = int(np.searchsorted(returns, t, side="right"))
+            t_ret = min(float(returns[i_ret]) if i_ret < returns.size else t_stop, t_stop)
+            tk = time.perf_counter()
+            t = integrate(t, t_ret, t_stop, y, f, mode, p, atol, sv, n_err, h_state, stats, out_y,
+                          out_o, out_mode, out_peak, ptr, peak, o_cur, g_cur, pk_y, pk_K, pk_mode,
+                          pk_s)
+            t_kernel += time.perf_counter() - tk
+            if bar is not None:
+                bar.update(t - bar.n)
+            elif callable(progress):
+                progress(t, t_end)
+            status = int(stats[L.ST_STATUS])
+            if status != L.STATUS_RUNNING:
+                termination = TERMINATION_BY_STATUS[status]
+            elif not np.all(np.isfinite(y[:n_err])):
+                termination = "numerical_failure"
+        if termination != "completed":
             break
-        if not np.all(np.isfinite(y[:n_err])):
-            termination = "numerical_failure"
-            break
-        if check and abs(t - check_t) < 1e-12:
+        if check and t_stop == check_t:
             k1 = int(ptr[0])
             t_s = np.arange(k1) * dt_out
             win = t_s >= check_t - cfg.stop.whirl_check_window_s - 1e-12

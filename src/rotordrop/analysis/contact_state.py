@@ -1,0 +1,70 @@
+"""Contact flags against geometry: the check that a run's discrete state never contradicts it.
+
+The normal forces follow the geometry, friction follows the flags (model.md §6), so a flag that
+disagrees with the geometry gives a frictionless (or phantom) contact that no tolerance study
+would reveal. This module counts, on a run's output samples, every sample whose flag says "off"
+while the rotor penetrates beyond a small band, and every sliding contact whose friction is
+exactly zero although it carries load and μ > 0. The solver repairs flags as it goes
+(``n_contact_repairs``); these counts are the independent check after the run.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..config import Config
+
+RADIAL_BAND_OF_CLEARANCE = 1e-3  # a flag may lag the geometry by 0.1 % of the clearance ...
+AXIAL_BAND_M = 1e-7  # ... or 0.1 µm axially
+
+
+def _lower_settings(cfg: Config) -> tuple[float, float]:
+    from ..touchdown.pack import lower_bearing_values
+
+    low = lower_bearing_values(cfg)
+    return float(low["clearance_m"]), float(low["mu"])
+
+
+def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
+    """Counts of output samples where a contact flag or its friction contradicts the geometry.
+
+    Keys (each with a ``_first_s`` companion, the time of the first such sample, NaN if none):
+    ``radial_off_penetrating``, ``axial_off_penetrating``, ``frictionless_sliding`` and, for
+    model B's lower AB, ``radial_off_penetrating_lower``, ``frictionless_sliding_lower``.
+    """
+    t = ds["time"].values
+    v_stick = cfg.solver.stick_velocity_m_s
+    c = cfg.geometry.radial_clearance_m
+    checks: dict[str, np.ndarray] = {}
+    ecc = ds["eccentricity"].values
+    checks["radial_off_penetrating"] = (ds["radial_contact"].values == 0) & (
+        ecc - c > RADIAL_BAND_OF_CLEARANCE * c)
+    delta_a = -(ds["z"].values + cfg.geometry.axial_gap_m)
+    checks["axial_off_penetrating"] = (ds["axial_contact"].values == 0) & (delta_a > AXIAL_BAND_M)
+    if cfg.friction.coefficient > 0.0:
+        checks["frictionless_sliding"] = (
+            (ds["radial_contact"].values == 1) & (ds["normal_force"].values > 0.0)
+            & (np.abs(ds["sliding_velocity"].values) > v_stick)
+            & (ds["tangential_friction"].values == 0.0))
+    if "radial_contact_lower" in ds:
+        c_l, mu_l = _lower_settings(cfg)
+        checks["radial_off_penetrating_lower"] = (ds["radial_contact_lower"].values == 0) & (
+            ds["eccentricity_lower"].values - c_l > RADIAL_BAND_OF_CLEARANCE * c_l)
+        if mu_l > 0.0:
+            checks["frictionless_sliding_lower"] = (
+                (ds["radial_contact_lower"].values == 1) & (ds["normal_force_lower"].values > 0.0)
+                & (np.abs(ds["sliding_velocity_lower"].values) > v_stick)
+                & (ds["tangential_friction_lower"].values == 0.0))
+    out: dict[str, Any] = {}
+    for name, bad in checks.items():
+        idx = np.flatnonzero(bad)
+        out[name] = int(idx.size)
+        out[f"{name}_first_s"] = float(t[idx[0]]) if idx.size else float("nan")
+    return out
+
+
+def total_violations(counts: dict[str, Any]) -> int:
+    return int(sum(v for k, v in counts.items() if not k.endswith("_first_s")))
