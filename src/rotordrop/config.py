@@ -231,9 +231,11 @@ class StopConfig(_Section):
     stop_on_backward_whirl: bool = True
     whirl_check_time_s: float = Field(default=0.5, gt=0.0)
     whirl_check_window_s: float = Field(default=0.05, gt=0.0)
-    backward_whirl_rule: Literal["model_md", "mean_negative"] = Field(
-        default="model_md",
-        description="model_md: mean α̇ < 0 and (β̇ → 0 or |α̇| > 2Ω); mean_negative: mean α̇ < 0",
+    backward_whirl_rule: Literal["backward", "dry_whip"] = Field(
+        default="backward",
+        description="which whirl stops the run at the check time: 'backward' (the paper's: any "
+        "negative mean whirl speed, backward rub or dry whip) or 'dry_whip' (only a ring that "
+        "has stopped or |α̇| > 2Ω)",
     )
     ring_stopped_fraction: float = Field(
         default=0.05, gt=0.0, lt=1.0, description="β̇ counts as stopped below this × Ω(0)"
@@ -256,18 +258,18 @@ class AnalysisConfig(_Section):
         "spin period 2π/Ω(0)",
     )
     final_window_s: float = Field(
-        default=0.05, gt=0.0, description="end window for the whirl direction, steady whirl "
-        "speed, final deflection and steady axial position",
+        default=0.05, gt=0.0, description="end window for the final whirl direction, steady "
+        "whirl speed, final deflection and steady axial position",
     )
     transition_tolerance: float = Field(
         default=0.02, gt=0.0, lt=1.0, description="T_t: fluctuation below this × steady value"
     )
+    transition_horizon_s: float = Field(
+        default=1.0, gt=0.0, description="T_t: the whirl must stay within the tolerance of its "
+        "steady value (the mean over the last final_window_s of this horizon) for this long",
+    )
     transition_window_s: float = Field(
         default=0.1, gt=0.0, description="window of the sliding-window T_t variant"
-    )
-    irregular_fluctuation: float = Field(
-        default=0.1, gt=0.0, description="forward needs (max − min)/mean of the filtered whirl "
-        "speed in the end window below this; else irregular",
     )
     early_window_s: float = Field(
         default=0.05, gt=0.0, description="the first rub-impacts: contacts and force in [0, this)"

@@ -72,7 +72,7 @@ def run_attributes(result: Result, command: str | None = None) -> dict[str, str]
         "solver_settings_json": _json(cfg.solver.model_dump(mode="json")),
         "solver_statistics_json": _json(result.stats),
         "termination": result.termination,
-        "valid_result": "false" if result.is_numerical_failure else "true",
+        "valid_result": "true" if result.is_valid else "false",
         "summary_json": _json(result.summary),
     }
 
@@ -127,9 +127,15 @@ def load_result(path: str | Path, *, allow_invalid: bool = False) -> Result:
     missing = [k for k in ("config_json", "termination", "summary_json") if k not in attrs]
     if missing:
         raise ValueError(f"{path} is not a rotordrop run file (missing attributes {missing})")
-    if attrs.get("valid_result") == "false" and not allow_invalid:
-        raise ValueError(f"{path} holds a numerical failure ({attrs['termination']}), not a valid "
-                         "result; load_result(..., allow_invalid=True) reads it anyway")
+    if attrs.get("valid_result") != "true" and not allow_invalid:
+        why = ""
+        try:
+            why = "; ".join(json.loads(attrs["summary_json"]).get("invalid_reasons") or [])
+        except (ValueError, AttributeError):
+            pass
+        raise ValueError(f"{path} does not hold a valid result (termination {attrs['termination']}"
+                         f"{': ' + why if why else ''}); load_result(..., allow_invalid=True) reads "
+                         "it anyway")
     cfg = Config.model_validate_json(attrs["config_json"])
     stats = json.loads(attrs["solver_statistics_json"])
     summary = json.loads(attrs["summary_json"])

@@ -6,26 +6,44 @@ step between two output samples, so a short impact is never lost to the 10 kHz r
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from ..config import Config
-from .whirl import (
-    classify_whirl,
-    filtered_whirl_speed,
-    transition_time_paper,
-    transition_time_sliding,
-)
+from ..touchdown.whirl import WhirlVerdict, classify_whirl, filter_length_s, filtered_whirl_speed
+from .whirl import transition_time_paper, transition_time_sliding
 
 NAN = float("nan")
 
 
 def whirl_filter_length_s(cfg: Config) -> float:
-    w = cfg.analysis.whirl_filter_s
-    return 2.0 * math.pi / cfg.initial_state.spin_speed_rad_s if w is None else w
+    return filter_length_s(cfg)
+
+
+def verdict_window(cfg: Config, t_end: float) -> tuple[float, float]:
+    """The window of the whirl verdict: the paper's check window when the run reached the check
+    time, else the run's end window."""
+    t1 = cfg.stop.whirl_check_time_s
+    if t_end >= t1 - 1e-12:
+        return t1 - cfg.stop.whirl_check_window_s, t1
+    return max(t_end - cfg.analysis.final_window_s, 0.0), t_end
+
+
+def whirl_verdicts(ds: xr.Dataset, cfg: Config, t_end: float, had_contact: bool,
+                   suffix: str = "") -> tuple[WhirlVerdict, WhirlVerdict]:
+    """(verdict at the check window, verdict over the end window) for the AB named by ``suffix``."""
+    t = ds["time"].values
+    args = (t, ds["whirl_angle" + suffix].values, ds["inner_ring_speed" + suffix].values,
+            ds["spin_speed"].values)
+    kw = {"filter_s": filter_length_s(cfg), "had_contact": had_contact,
+          "ring_stopped_speed_rad_s": cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s}
+    t0, t1 = verdict_window(cfg, t_end)
+    at_check = classify_whirl(*args, t0, t1, **kw)
+    final = classify_whirl(*args, max(float(t[-1]) - cfg.analysis.final_window_s, 0.0),
+                           float(t[-1]), **kw)
+    return at_check, final
 
 
 def windowed_maxima(t: np.ndarray, peak: np.ndarray, windows, t_end: float) -> list[float]:
@@ -62,12 +80,6 @@ def contact_onsets_by_window(t: np.ndarray, flag: np.ndarray, windows, t_end: fl
     return out
 
 
-def _window_mean(t: np.ndarray, w: np.ndarray, a: float, b: float) -> float:
-    """Mean of w over [a, b] (the paper's whirl check window, 0.45-0.5 s); NaN if not reached."""
-    sel = (t >= a - 1e-12) & (t <= b + 1e-12)
-    return float(np.mean(w[sel])) if t.size and t[-1] >= b - 1e-12 and np.any(sel) else NAN
-
-
 def first_time_above(t: np.ndarray, peak: np.ndarray, threshold: float) -> float:
     """First output time whose peak-hold value exceeds ``threshold`` (NaN if never)."""
     idx = np.nonzero(peak > threshold)[0]
@@ -83,21 +95,15 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
     t_end = float(stats.get("t_reached_s", t[-1] if t.size else 0.0))
     w = filtered_whirl_speed(t, ds["whirl_angle"].values, whirl_filter_length_s(cfg))
     had_contact = bool(np.isfinite(stats.get("first_radial_contact_s", NAN)))
-    direction = classify_whirl(
-        t, w, ds["inner_ring_speed"].values, ds["spin_speed"].values,
-        had_contact=had_contact,
-        stopped_on_backward_whirl=termination == "backward_whirl",
-        end_window_s=a.final_window_s,
-        ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
-        irregular_fluctuation=a.irregular_fluctuation,
-    )
+    verdict, final = whirl_verdicts(ds, cfg, t_end, had_contact)
     end = t >= t[-1] - a.final_window_s - 1e-12
     steady_speed = float(np.mean(w[end]))
     t0 = stats.get("first_radial_contact_s", NAN)
     after = t >= t0 if had_contact else np.zeros_like(t, dtype=bool)
     tt = tt_s = NAN
-    if direction == "forward":
-        tt = transition_time_paper(t[after], w[after], steady_speed, a.transition_tolerance)
+    if final.direction == "forward":
+        tt = transition_time_paper(t[after], w[after], a.transition_horizon_s,
+                                   a.final_window_s, a.transition_tolerance)
         tt_s = transition_time_sliding(t[after], w[after], a.transition_window_s,
                                        a.transition_tolerance)
     steady = t >= tt if np.isfinite(tt) else np.zeros_like(t, dtype=bool)
@@ -121,7 +127,11 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
     bearing = cfg.auxiliary_bearing.bearing()
     q_valid = getattr(bearing, "row", bearing).validity_ball_load_N
     out: dict[str, Any] = {
-        "whirl_direction": direction,
+        "whirl_direction": verdict.direction,
+        "whirl_kind": verdict.kind,
+        "whirl_verdict_window_s": list(verdict_window(cfg, t_end)),
+        "final_whirl_direction": final.direction,
+        "final_whirl_kind": final.kind,
         "whirl_filter_s": whirl_filter_length_s(cfg),
         "transition_time_s": tt,
         "transition_time_sliding_s": tt_s,
@@ -132,9 +142,8 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         "whirl_speed_steady_min_rad_s": st_min,
         "whirl_speed_steady_max_rad_s": st_max,
         "whirl_speed_final_rad_s": steady_speed,
-        "whirl_speed_at_check_rad_s": _window_mean(
-            t, w, cfg.stop.whirl_check_time_s - cfg.stop.whirl_check_window_s,
-            cfg.stop.whirl_check_time_s),
+        "whirl_speed_at_check_rad_s": (verdict.mean_whirl_speed_rad_s
+                                       if t_end >= cfg.stop.whirl_check_time_s - 1e-12 else NAN),
         "force_windows_s": windows,
         "max_normal_force_by_window_N": fn_win,
         "max_tangential_force_by_window_N": ff_win,
@@ -150,7 +159,7 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         "validity_ball_load_N": float(q_valid),
         "max_radial_deflection_m": float(ds["radial_deflection_peak"].values.max(initial=0.0)),
         "final_radial_deflection_m": float(ds["radial_deflection_peak"].values[end].max(initial=0.0)),
-        "max_axial_deflection_m": float(ds["axial_deflection"].values.max(initial=0.0)),
+        "max_axial_deflection_m": float(ds["axial_deflection_peak"].values.max(initial=0.0)),
         "n_axial_bounces": max(n_ax - 1, 0),
         "n_axial_contacts_by_window": contact_onsets_by_window(t, ds["axial_contact"].values, windows,
                                                                 t_end),
@@ -169,7 +178,17 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
     out["unbalance_work_J"] = float(ds["work_unbalance"].values[-1])
     if "whirl_angle_lower" in ds:
         out.update(lower_bearing_metrics(ds, cfg, termination, stats, windows, t_end))
+        # The machine's verdict is the worse of its two ABs (the stop rule reads both).
+        out["upper_whirl_direction"] = out["whirl_direction"]
+        out["upper_whirl_kind"] = out["whirl_kind"]
+        for key in ("whirl_direction", "whirl_kind"):
+            pair = (out[key], out[f"lower_{key}"])
+            out[key] = min(pair, key=WHIRL_SEVERITY.index)
     return out
+
+
+# Most severe first: a rotor with one AB in backward whirl is in backward whirl.
+WHIRL_SEVERITY = ("backward", "dry_whip", "backward_rub", "irregular", "forward", "no_contact")
 
 
 def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: dict[str, float],
@@ -181,13 +200,7 @@ def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: 
     t = ds["time"].values
     w = filtered_whirl_speed(t, ds["whirl_angle_lower"].values, whirl_filter_length_s(cfg))
     had = bool(np.isfinite(stats.get("first_radial_contact_lower_s", NAN)))
-    direction = classify_whirl(
-        t, w, ds["inner_ring_speed_lower"].values, ds["spin_speed"].values, had_contact=had,
-        stopped_on_backward_whirl=termination == "backward_whirl" and had,
-        end_window_s=a.final_window_s,
-        ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
-        irregular_fluctuation=a.irregular_fluctuation,
-    )
+    verdict, final = whirl_verdicts(ds, cfg, t_end, had, "_lower")
     end = t >= t[-1] - a.final_window_s - 1e-12
     ab = lower_bearing_values(cfg)["bearing"]
     C = float(ab.rated_dynamic_load_N)
@@ -195,7 +208,10 @@ def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: 
     fn = windowed_maxima(t, ds["normal_force_lower_peak"].values, windows, t_end)
     fn_max = float(ds["normal_force_lower_peak"].values.max(initial=0.0))
     return {
-        "lower_whirl_direction": direction,
+        "lower_whirl_direction": verdict.direction,
+        "lower_whirl_kind": verdict.kind,
+        "lower_final_whirl_direction": final.direction,
+        "lower_final_whirl_kind": final.kind,
         "lower_whirl_speed_final_rad_s": float(np.mean(w[end])),
         "lower_first_radial_contact_s": float(stats.get("first_radial_contact_lower_s", NAN)),
         "lower_n_radial_contacts": int(stats.get("n_radial_contacts_lower", 0)),

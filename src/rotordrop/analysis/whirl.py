@@ -1,81 +1,56 @@
-"""Whirl speed, whirl direction and transition time (Sun et al. 2021; model.md §9).
+"""Transition time of a forward whirl (Sun et al. 2021; model.md §9).
 
-The paper judges a touchdown by its revolution (whirl) speed α̇ = (x ẏ − y ẋ)/r². The raw
-signal spikes whenever contact is lost, so every statistic here uses its moving average over
-one spin period, computed exactly from the unwrapped whirl angle that the solver integrates.
+The whirl verdict and the filtered whirl speed are the solver's own (:mod:`rotordrop.touchdown.
+whirl`), re-exported here. The paper's transition time T_t is "the time after which the whirl
+speed fluctuates within 2 % of its steady value". A steady value taken at the end of the run
+would make T_t grow with the run's length (the spin, and with it the forward whirl, slowly
+winds down), so the steady value here is the one found ahead: the mean of the filtered whirl
+speed at the end of a fixed horizon (``analysis.transition_horizon_s``), and the whirl must stay
+within the tolerance of it over that horizon.
 """
 
 from __future__ import annotations
 
-from typing import Literal
-
 import numpy as np
 
-WhirlDirection = Literal["forward", "backward", "irregular", "no_contact"]
+from ..touchdown.whirl import classify_whirl, filtered_whirl_speed
 
+__all__ = ["classify_whirl", "filtered_whirl_speed", "transition_time_paper",
+           "transition_time_sliding"]
 
-def filtered_whirl_speed(t: np.ndarray, whirl_angle: np.ndarray, window_s: float) -> np.ndarray:
-    """Moving average of α̇ over ``window_s``: (α(t + w/2) − α(t − w/2)) / w, shrunk at the ends.
+def transition_time_paper(t: np.ndarray, w: np.ndarray, horizon_s: float, window_s: float,
+                          tolerance: float) -> float:
+    """T_t by the paper's rule against the steady value found ahead: the first t0 such that
+    |ᾱ̇(t) − m| ≤ tolerance · |m| for every t in [t0, t0 + horizon_s], m the mean of ᾱ̇ over the
+    last ``window_s`` of that horizon. Near the end of the run the horizon is cut at the end
+    (the paper's rule against the final value), and t0 must leave at least min(horizon, half
+    the run) after it, so that a quiet last window alone never counts as settled. NaN if it
+    never settles."""
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-    α is unwrapped, so the centred difference of α over the window *is* the window mean of α̇.
-    """
-    if t.size < 2:
-        return np.zeros_like(t)
-    lo = np.clip(t - 0.5 * window_s, t[0], t[-1])
-    hi = np.clip(t + 0.5 * window_s, t[0], t[-1])
-    span = hi - lo
-    a_lo = np.interp(lo, t, whirl_angle)
-    a_hi = np.interp(hi, t, whirl_angle)
-    out = np.empty_like(t)
-    ok = span > 0.0
-    out[ok] = (a_hi[ok] - a_lo[ok]) / span[ok]
-    out[~ok] = 0.0
-    return out
-
-
-def classify_whirl(
-    t: np.ndarray,
-    whirl_filtered: np.ndarray,
-    ring_speed: np.ndarray,
-    spin_speed: np.ndarray,
-    *,
-    had_contact: bool,
-    stopped_on_backward_whirl: bool,
-    end_window_s: float,
-    ring_stopped_speed_rad_s: float,
-    irregular_fluctuation: float,
-) -> WhirlDirection:
-    """The documented rule, applied to the end window [t_end − end_window_s, t_end]:
-
-    * ``no_contact``: the rotor never touched the inner ring radially;
-    * ``backward``: the run stopped on the paper's backward-whirl rule, or the mean filtered
-      whirl speed is negative and the inner ring has stopped (|β̇| below the stop threshold)
-      or |α̇| exceeds 2Ω (dry whip);
-    * ``forward``: the filtered whirl speed is positive throughout the window and its
-      fluctuation (max − min)/mean stays below ``irregular_fluctuation`` (persistence);
-    * ``irregular``: anything else (bouncing, a wandering or sign-changing whirl).
-    """
-    if not had_contact:
-        return "no_contact"
-    if stopped_on_backward_whirl:
-        return "backward"
-    win = t >= t[-1] - end_window_s - 1e-12
-    w = whirl_filtered[win]
-    mean = float(np.mean(w))
-    omega = float(np.mean(spin_speed[win]))
-    ring = float(np.mean(np.abs(ring_speed[win])))
-    if mean < 0.0 and (ring < ring_stopped_speed_rad_s or abs(mean) > 2.0 * abs(omega)):
-        return "backward"
-    if mean > 0.0 and np.all(w > 0.0) and (w.max() - w.min()) / mean < irregular_fluctuation:
-        return "forward"
-    return "irregular"
-
-
-def transition_time_paper(t: np.ndarray, w: np.ndarray, steady: float, tolerance: float) -> float:
-    """T_t by the paper's rule: the first t0 after which |ᾱ̇ − ᾱ̇_ss| ≤ tolerance · |ᾱ̇_ss|."""
-    dev = np.abs(w - steady)
-    tail_max = np.maximum.accumulate(dev[::-1])[::-1]
-    ok = np.nonzero(tail_max <= tolerance * abs(steady))[0]
+    if t.size < 3:
+        return float("nan")
+    dt = float(t[1] - t[0])
+    n_h = max(round(horizon_s / dt), 1)
+    n_w = max(round(window_s / dt), 1)
+    n = t.size
+    csum = np.concatenate([[0.0], np.cumsum(w)])
+    end = np.minimum(np.arange(n) + n_h, n - 1)  # last sample of each horizon
+    start = np.maximum(end - n_w, 0)
+    m = (csum[end + 1] - csum[start]) / (end + 1 - start)
+    # Running max/min of ᾱ̇ over [i, i + n_h] (shrinking at the end of the run).
+    size = n_h + 1
+    origin = -(size // 2)
+    hi = maximum_filter1d(w, size, origin=origin, mode="nearest")
+    lo = minimum_filter1d(w, size, origin=origin, mode="nearest")
+    tail_hi = np.flip(np.maximum.accumulate(np.flip(w)))
+    tail_lo = np.flip(np.minimum.accumulate(np.flip(w)))
+    short = np.arange(n) + n_h > n - 1
+    hi[short] = tail_hi[short]
+    lo[short] = tail_lo[short]
+    band = tolerance * np.abs(m)
+    room = np.arange(n) <= n - 1 - min(n_h, (n - 1) // 2)
+    ok = np.nonzero((hi - m <= band) & (m - lo <= band) & room)[0]
     return float(t[ok[0]]) if ok.size else float("nan")
 
 

@@ -30,6 +30,19 @@ def summary_table(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def validity_warnings(summary: dict[str, Any]) -> list[str]:
+    """One warning line per AB whose bearing model was left during the run."""
+    out = []
+    for key, name in (("first_out_of_validity_s", "the auxiliary bearing"),
+                      ("lower_first_out_of_validity_s", "the lower auxiliary bearing")):
+        t = summary.get(key)
+        if isinstance(t, float) and math.isfinite(t):
+            out.append(f"warning: {name} left its model's range at t = {t:.4g} s (ball load above "
+                       "the 4.2 GPa contact-stress load or deflection beyond its geometry); results "
+                       "from then on are extrapolations, not predictions")
+    return out
+
+
 def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
                  t_end: float | None):
     """The validated case from the CLI layering preset → file → --set → --t-end."""
@@ -93,7 +106,14 @@ def simulate(
         typer.echo(summary_table(res.summary))
         if output is not None:
             typer.echo(f"run file: {output}")
+    for line in validity_warnings(res.summary):
+        typer.echo(line, err=True)
     if res.is_numerical_failure:
         typer.echo(f"error: numerical failure ({res.termination}); the run file, if any, is marked "
                    "valid_result = false", err=True)
+        raise typer.Exit(EXIT_NUMERICAL)
+    if not res.is_valid:
+        typer.echo("error: the run broke an invariant, so it is not a valid result (the run file, "
+                   "if any, is marked valid_result = false): "
+                   + "; ".join(res.summary.get("invalid_reasons", [])), err=True)
         raise typer.Exit(EXIT_NUMERICAL)

@@ -41,9 +41,15 @@ def sweep_report_html(folder: str | Path) -> str:
     if CTF in df and df[CTF].nunique() > 1:
         if spec["random"]:
             p = backward_probability(df)
+            cols = [CTF, "n", "n_backward", "n_dry_whip", "n_irregular", "n_invalid", "p_backward",
+                    "ci_low", "ci_high", "p_dry_whip", "dry_whip_ci_low", "dry_whip_ci_high"]
             body += ["<h2>Probability of backward whirl</h2>",
-                     _table(["c_Tf", "valid drops", "backward", "irregular", "invalid", "P(backward)",
-                             "95 % low", "95 % high"], p.values.tolist()),
+                     "<p>Backward: a negative mean whirl speed over the check window (the paper's "
+                     "criterion), a bouncing backward rub or a dry whip; dry whip: the ring "
+                     "stopped or |α̇| &gt; 2Ω. Intervals are exact (Clopper-Pearson, 95 %).</p>",
+                     _table(["c_Tf", "valid drops", "backward", "dry whip", "irregular", "invalid",
+                             "P(backward)", "95 % low", "95 % high", "P(dry whip)", "95 % low",
+                             "95 % high"], p[cols].values.tolist()),
                      _figure(figure_png(plot_backward_probability(df)),
                              "Probability of backward whirl against c_Tf (exact binomial intervals)"),
                      _figure(figure_png(plot_force_distribution(df, window=0)),
@@ -54,7 +60,7 @@ def sweep_report_html(folder: str | Path) -> str:
                  _figure(figure_png(plot_max_force_vs_ctf(df)), "Windowed maximum normal force "
                          "against c_Tf with the rated dynamic load (cf. paper Fig 6)")]
     keys = [c for c in ("case_index", "case_id", *spec["grid"], *spec["random"], "termination",
-                        "whirl_direction", "transition_time_s", "max_normal_force_N",
+                        "whirl_direction", "whirl_kind", "transition_time_s", "max_normal_force_N",
                         "max_normal_force_over_C", "status") if c in df]
     body += ["<h2>Cases</h2>", _table(keys, df[keys].values.tolist())]
     return _page(title, body)

@@ -74,7 +74,8 @@ def run_case(case: Case, out_dir: str | None, write_runs: bool) -> dict[str, Any
             save_result(res, Path(out_dir) / "cases" / f"{case.case_id}.nc",
                         command=f"rotordrop sweep case {case.index}")
         row.update(summary_row(res.summary))
-        row["status"] = "numerical_failure" if res.is_numerical_failure else "ok"
+        row["status"] = ("numerical_failure" if res.is_numerical_failure
+                         else "ok" if res.is_valid else "invalid")
         row["error"] = ""
     except Exception as exc:  # recorded, not lost: the study goes on
         row["termination"] = "error"

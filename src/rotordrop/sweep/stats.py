@@ -21,19 +21,26 @@ def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, fl
 
 
 def backward_probability(df: pd.DataFrame, by: str = CTF, confidence: float = 0.95) -> pd.DataFrame:
-    """Per value of ``by``: drops n, backward k, p = k/n and its exact confidence interval.
+    """Per value of ``by``: drops n; P(backward) by the paper's criterion (negative mean whirl
+    speed at the check time: backward rub or dry whip) and, beside it, P(dry whip), each with
+    its exact confidence interval.
 
-    Cases that did not produce a valid result (numerical failure, error, lost worker) are
-    left out of n and counted in ``n_invalid``, so they can neither raise nor lower p.
+    Cases that did not produce a valid result (numerical failure, error, lost worker, a failed
+    invariant) are left out of n and counted in ``n_invalid``, so they can neither raise nor
+    lower p.
     """
     rows = []
     for value, g in df.groupby(by, sort=True):
         valid = g[g["status"] == "ok"]
         n = len(valid)
         k = int((valid["whirl_direction"] == "backward").sum())
+        kind = valid["whirl_kind"] if "whirl_kind" in valid else pd.Series([], dtype=object)
+        k_dry = int((kind == "dry_whip").sum())
         lo, hi = clopper_pearson(k, n, confidence)
-        rows.append({by: value, "n": n, "n_backward": k,
+        lo_d, hi_d = clopper_pearson(k_dry, n, confidence)
+        rows.append({by: value, "n": n, "n_backward": k, "n_dry_whip": k_dry,
                      "n_irregular": int((valid["whirl_direction"] == "irregular").sum()),
                      "n_invalid": len(g) - n, "p_backward": k / n if n else np.nan,
-                     "ci_low": lo, "ci_high": hi})
+                     "ci_low": lo, "ci_high": hi, "p_dry_whip": k_dry / n if n else np.nan,
+                     "dry_whip_ci_low": lo_d, "dry_whip_ci_high": hi_d})
     return pd.DataFrame(rows)

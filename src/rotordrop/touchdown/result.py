@@ -83,6 +83,12 @@ class Result:
     summary: dict[str, Any] = field(default_factory=dict)
 
     @property
+    def is_valid(self) -> bool:
+        """Neither a numerical failure nor a run that broke an invariant (its summary's
+        ``invalid_reasons`` say which)."""
+        return not self.is_numerical_failure and bool(self.summary.get("valid_result", False))
+
+    @property
     def is_numerical_failure(self) -> bool:
         from .stopping import NUMERICAL_FAILURES
 
@@ -136,12 +142,15 @@ def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
         "n_axial_contacts": int(s["n_axial_contacts"]),
         "contact_time_fraction": s["contact_time_s"] / max(s["t_reached_s"], 1e-300),
         "validity_violation_time_fraction": s["invalid_time_s"] / max(s["t_reached_s"], 1e-300),
+        "first_out_of_validity_s": s["first_out_of_validity_s"],
         "n_steps_accepted": int(s["n_steps_accepted"]),
         "n_steps_rejected": int(s["n_steps_rejected"]),
         "n_rhs_evaluations": int(s["n_rhs_evaluations"]),
         "n_events": int(s["n_events"]),
         "wall_time_s": s["wall_time_s"],
     }
+    if "first_out_of_validity_lower_s" in s:
+        out["lower_first_out_of_validity_s"] = s["first_out_of_validity_lower_s"]
     return out
 
 

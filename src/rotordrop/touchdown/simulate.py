@@ -25,7 +25,8 @@ from .pack import (
 )
 from .result import Result, build_dataset
 from .rhs import evaluate
-from .stopping import TERMINATION_BY_STATUS, is_backward_whirl
+from .stopping import TERMINATION_BY_STATUS
+from .whirl import classify_whirl, filter_length_s, stops_run
 
 ProgressCallback = Callable[[float, float], Any]
 
@@ -51,7 +52,6 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
     n_state = y.size
     n_err = n_error_states(cfg)
-    i_om, i_bd = state_index(cfg, "spin_speed"), state_index(cfg, "inner_ring_speed")
     out_y = np.zeros((n_out, n_state))
     out_o = np.zeros((n_out, L.N_OBS))
     out_mode = np.zeros((n_out, len(mode_fields(cfg))))
@@ -112,16 +112,10 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
                 termination = "numerical_failure"
         if termination != "completed":
             break
-        if check and t_stop == check_t:
-            k1 = int(ptr[0])
-            t_s = np.arange(k1) * dt_out
-            win = t_s >= check_t - cfg.stop.whirl_check_window_s - 1e-12
-            if is_backward_whirl(
-                out_o[:k1][win, L.O_AD], y[i_bd], y[i_om], cfg.initial_state.spin_speed_rad_s,
-                cfg.stop.backward_whirl_rule, cfg.stop.ring_stopped_fraction,
-            ):
-                termination = "backward_whirl"
-                break
+        if check and t_stop == check_t and _backward_at_check(cfg, out_y[: int(ptr[0])], stats,
+                                                              dt_out):
+            termination = "backward_whirl"
+            break
     if bar is not None:
         bar.close()
     k = int(ptr[0])
@@ -135,4 +129,32 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
         from ..analysis.metrics import touchdown_metrics
 
         res.summary.update(touchdown_metrics(ds, cfg, termination, res.stats))
+    from ..analysis.invariants import check_invariants
+
+    reasons = [f"numerical failure: {termination}"] if res.is_numerical_failure else []
+    reasons += check_invariants(ds, cfg, res.summary, res.stats)
+    res.summary["valid_result"] = not reasons
+    res.summary["invalid_reasons"] = reasons
     return res
+
+
+def _backward_at_check(cfg: Config, out_y: np.ndarray, stats: np.ndarray, dt_out: float) -> bool:
+    """The paper's stop rule at the check time: the whirl verdict over the check window, at
+    every AB that has touched, against ``stop.backward_whirl_rule``."""
+    t_s = np.arange(out_y.shape[0]) * dt_out
+    t1 = cfg.stop.whirl_check_time_s
+    t0 = t1 - cfg.stop.whirl_check_window_s
+    bearings = [("", L.ST_T_RC)]
+    if cfg.model == "B" and cfg.lower_bearing.enabled:
+        bearings.append(("_lower", L.ST_T_RC_L))
+    spin = out_y[:, state_index(cfg, "spin_speed")]
+    for suffix, st_first in bearings:
+        verdict = classify_whirl(
+            t_s, out_y[:, state_index(cfg, "whirl_angle" + suffix)],
+            out_y[:, state_index(cfg, "inner_ring_speed" + suffix)], spin, t0, t1,
+            filter_s=filter_length_s(cfg),
+            ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
+            had_contact=stats[st_first] >= 0.0)
+        if stops_run(verdict, cfg.stop.backward_whirl_rule):
+            return True
+    return False
