@@ -168,9 +168,14 @@ def build_config(
     if problems:
         raise ConfigError(problems)
     try:
-        return Config.model_validate(data)
+        cfg = Config.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(problems_from_validation(exc)) from None
+    from .touchdown.pack import initial_contact_problems
+
+    if problems := initial_contact_problems(cfg):
+        raise ConfigError(problems)
+    return cfg
 
 
 def load_config(

@@ -193,6 +193,10 @@ class InitialStateConfig(_Section):
     tilt_y_rad: float = 0.0
     tilt_rate_x_rad_s: float = 0.0
     tilt_rate_y_rad_s: float = 0.0
+    allow_initial_contact: bool = Field(
+        default=False, description="start with the rotor inside an AB (penetrating it); refused "
+        "unless set, because the elastic force it starts with is of the input's making",
+    )
 
 
 class SolverConfig(_Section):

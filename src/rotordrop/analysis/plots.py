@@ -26,6 +26,22 @@ def _axes(ax, figsize=(7.0, 3.6)):
     return ax
 
 
+def shade_out_of_validity(ax, ds) -> None:
+    """Shade the intervals in which a bearing model is out of its range (``valid`` = 0)."""
+    t = ds["time"].values
+    for name in ("valid", "valid_lower"):
+        if name not in ds or t.size == 0:
+            continue
+        bad = ds[name].values == 0
+        if not bad.any():
+            continue
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(np.int8), [0]])))
+        for i, (a, b) in enumerate(zip(edges[::2], edges[1::2], strict=True)):
+            ax.axvspan(t[a], t[min(b, t.size - 1)], color="C3", alpha=0.12, lw=0,
+                       label="outside the bearing model's range" if i == 0 and name == "valid"
+                       else None)
+
+
 def _label(result) -> str:
     ensure_metrics(result)
     c = result.config.auxiliary_bearing.friction_torque_coefficient
@@ -92,6 +108,7 @@ def plot_normal_force(result, ax=None, window: Sequence[float] | None = None, ra
     for a, _ in result.config.analysis.force_windows_s[1:]:
         if a < float(ds.time[-1]):
             ax.axvline(a, color="0.6", lw=0.6)
+    shade_out_of_validity(ax, ds)
     ax.set(xlabel="time [s]", ylabel="normal force [N]", title=f"normal force ({_label(result)})")
     ax.legend(fontsize=7)
     return ax
@@ -105,6 +122,7 @@ def plot_axial(result, ax=None, window: Sequence[float] | None = None):
     ax.plot(ds.time, ds.z * 1e3, lw=0.8, label="z")
     g = result.config.geometry.axial_gap_m * 1e3
     ax.axhline(-g, color="k", ls="--", lw=1.0, label=f"end face, z = −{g:.3g} mm")
+    shade_out_of_validity(ax, ds)
     s = result.summary
     ax.set(xlabel="time [s]", ylabel="axial position [mm]",
            title=f"axial motion ({_label(result)}): {s.get('n_axial_bounces', '?')} bounces, "
@@ -126,6 +144,7 @@ def plot_whirl(result, ax=None, window: Sequence[float] | None = None):
     ax.plot(t, w[sel], lw=0.8, label="whirl speed (1 spin period average)")
     ax.plot(t, ds.spin_speed.values[sel], lw=0.8, ls="--", label="spin speed Ω")
     ax.plot(t, ds.inner_ring_speed.values[sel], lw=0.8, ls=":", label="inner-ring speed β̇")
+    shade_out_of_validity(ax, ds.isel(time=np.flatnonzero(sel)))
     tt = result.summary.get("transition_time_s", np.nan)
     if np.isfinite(tt):
         ax.axvline(tt, color="C3", lw=0.8, label=f"T_t = {tt:.3f} s")

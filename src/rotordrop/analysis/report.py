@@ -22,6 +22,7 @@ th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}
 .pass{background:#e5f5e5}.fail{background:#fbe3e3;font-weight:bold}
 figure{margin:1em 0}figure img{max-width:100%;border:1px solid #eee}
 .meta{color:#666;font-size:.85em}
+.warn{background:#fde8e8;border-left:4px solid #c0392b;padding:.4em .8em}
 """
 
 # Sets data-rendered on <body> once every figure has decoded, so a headless browser (and a
@@ -95,6 +96,28 @@ def rated_load_rows(result, prefix: str = "") -> tuple[list[list[Any]], list[str
     return rows, classes
 
 
+def _finite(v: Any) -> bool:
+    return isinstance(v, float) and math.isfinite(v)
+
+
+def _warnings(s: dict[str, Any]) -> list[str]:
+    """The headline warnings: a result that is not valid, and results past the model's range."""
+    out = []
+    if not s.get("valid_result", False):
+        out.append('<p class="warn"><b>Not a valid result:</b> '
+                   + html.escape("; ".join(s.get("invalid_reasons", [])) or "no validity marker")
+                   + "</p>")
+    for key, name in (("first_out_of_validity_s", "the auxiliary bearing"),
+                      ("lower_first_out_of_validity_s", "the lower auxiliary bearing")):
+        if _finite(s.get(key)):
+            out.append(f'<p class="warn"><b>From t = {_fmt(s[key])} s the results are outside '
+                       f"{name}'s model range</b> (ball load above the 4.2 GPa contact-stress load "
+                       "or deflection beyond the bearing's geometry): a real bearing is damaged "
+                       "first, and every later number is an extrapolation, not a prediction. The "
+                       "figures shade those intervals.</p>")
+    return out
+
+
 def _run_section(result, source: str, level: int) -> list[str]:
     from ..cli.params import parameter_rows
     from ..runfile import case_provenance
@@ -113,7 +136,15 @@ def _run_section(result, source: str, level: int) -> list[str]:
         verdict = "<b>exceeds</b>"
     head = [
         ["termination", result.termination],
-        ["whirl direction", s["whirl_direction"]],
+        ["valid result", "yes" if s.get("valid_result", False) else
+         "NO: " + "; ".join(s.get("invalid_reasons", []))],
+        ["whirl direction / kind (paper criterion, check window)",
+         f"{s['whirl_direction']} / {s.get('whirl_kind', '?')}"],
+        ["whirl at the end of the run", f"{s.get('final_whirl_direction', '?')} / "
+         f"{s.get('final_whirl_kind', '?')}"],
+        ["outside the bearing model's range from",
+         f"{_fmt(s.get('first_out_of_validity_s'))} s" if _finite(s.get("first_out_of_validity_s"))
+         else "never"],
         ["transition time T_t (paper rule / sliding window)",
          f"{_fmt(s['transition_time_s'])} s / {_fmt(s['transition_time_sliding_s'])} s"],
         ["max normal force", f"{_fmt(s['max_normal_force_N'])} N ({_fmt(s['max_normal_force_over_C'])} C)"],
@@ -135,8 +166,12 @@ def _run_section(result, source: str, level: int) -> list[str]:
     return [
         f"<{h}>{html.escape(cfg.parameter_set)}, {html.escape(tag)}</{h}>",
         f'<p class="meta">{html.escape(source)}</p>' if source else "",
+        *_warnings(s),
         f"<p>The maximum normal force {verdict} the auxiliary bearing's rated dynamic "
-        f"load; the whirl is <b>{html.escape(s['whirl_direction'])}</b>.</p>",
+        f"load; the whirl is <b>{html.escape(s['whirl_direction'])}</b> "
+        f"({html.escape(str(s.get('whirl_kind', '')).replace('_', ' '))}, at the check window "
+        f"{html.escape(_fmt(s.get('whirl_verdict_window_s', ['?'])[0]))}–"
+        f"{html.escape(_fmt(s.get('whirl_verdict_window_s', ['?', '?'])[-1]))} s).</p>",
         _table(["quantity", "value"], head),
         f"<{h2}>Normal force against the rated loads</{h2}>",
         _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rated_rows, rated_cls),

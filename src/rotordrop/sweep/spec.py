@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import json
 import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -176,8 +177,22 @@ class Case:
     expected_cost: float = 1.0
 
 
+# Settings that cannot change a simulated number: how often the kernel returns for the progress
+# bar, and the post-processing definitions (they change the summary, not the run). A case's id
+# leaves them out. A study folder still refuses a resume under other analysis definitions, so
+# that its table never mixes two of them; the progress setting it ignores.
+NOT_IN_CASE_ID = (("solver", "segments"), ("analysis", None))
+
+
 def case_id_of(cfg: Config) -> str:
-    return hashlib.sha256(cfg.canonical_json().encode()).hexdigest()[:16]
+    data = cfg.model_dump(mode="json")
+    for section, key in NOT_IN_CASE_ID:
+        if key is None:
+            data.pop(section, None)
+        else:
+            data.get(section, {}).pop(key, None)
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def expand(base: Config, spec: SweepSpec) -> list[Case]:

@@ -52,8 +52,11 @@ def read_manifest(out: Path) -> dict[str, Any]:
 def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
     """Refuse to resume a folder that holds a different study."""
     m = read_manifest(out)
-    if m["base_config"] != json.loads(base.model_dump_json()) or m["spec"] != json.loads(
-            spec.model_dump_json()):
+    old = json.loads(json.dumps(m["base_config"]))
+    new = json.loads(base.model_dump_json())
+    for d in (old, new):
+        d.get("solver", {}).pop("segments", None)  # progress only: never changes a number
+    if old != new or m["spec"] != json.loads(spec.model_dump_json()):
         raise ValueError(f"{out} holds a different study (its base case or sweep spec differ); "
                          "use another output folder, or the same case and spec to resume")
 

@@ -15,6 +15,7 @@ from .events import event_values, settle_modes
 from .integrator import integrate
 from .pack import (
     absolute_tolerances,
+    initial_contact_problems,
     initial_mode,
     initial_state,
     mode_fields,
@@ -41,6 +42,10 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     if not isinstance(cfg, Config):
         raise TypeError("cfg must be a rotordrop Config (see rotordrop.load_preset)")
     cfg = Config.model_validate(cfg.model_dump())  # re-validate: never run an invalid case
+    if problems := initial_contact_problems(cfg):
+        from ..casefile import ConfigError
+
+        raise ConfigError(problems)
     wall0 = time.perf_counter()
     p = pack_parameters(cfg)
     y = initial_state(cfg)
@@ -68,6 +73,14 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     o_cur = np.zeros(L.N_OBS)
     g_cur = np.zeros(L.N_EVENT)
     work = np.zeros(L.N_WORK)
+    # A start in contact (only with initial_state.allow_initial_contact) is a contact at t = 0.
+    fields = [name for name, _, _ in mode_fields(cfg)]
+    for flag, st_n, st_t in (("radial_contact", L.ST_NRC, L.ST_T_RC),
+                             ("axial_contact", L.ST_NAC, L.ST_T_AC),
+                             ("radial_contact_lower", L.ST_NRC_L, L.ST_T_RC_L)):
+        if flag in fields and mode[fields.index(flag)] == 1:
+            stats[st_n] += 1.0
+            stats[st_t] = 0.0
     evaluate(0.0, y, mode, p, f, o_cur, work)
     settle_modes(0.0, y, mode, p, f, o_cur, work)
     evaluate(0.0, y, mode, p, f, o_cur, work)
