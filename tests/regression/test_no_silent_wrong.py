@@ -158,14 +158,14 @@ def test_transition_time_does_not_grow_with_the_run_length(preset):
 
 
 def test_a_start_inside_the_bearing_is_refused_unless_asked(preset):
-    with pytest.raises(ConfigError, match=r"initial_state\.x_m, y_m"):
+    with pytest.raises(ConfigError, match="starts inside the AB"):
         rd.casefile.build_config(preset.model_dump(), overrides={"initial_state.x_m": 0.3e-3})
     with pytest.raises(ConfigError, match="radial clearance"):
         rd.simulate(preset.with_overrides({"initial_state.x_m": 0.3e-3}))
     with pytest.raises(ConfigError, match=r"initial_state\.z_m"):
         rd.simulate(preset.with_overrides({"initial_state.z_m": -0.2e-3}))
     b = rd.load_preset("sun2021_b")
-    with pytest.raises(ConfigError, match="AB point starts"):
+    with pytest.raises(ConfigError, match="AB point"):
         rd.simulate(b.with_overrides({"initial_state.tilt_x_rad": 1e-3}))
 
 

@@ -158,24 +158,17 @@ def test_v16_friction_never_creates_energy(preset):
                  "energy_ring_friction", "energy_damping"):
         assert ds[name].values[-1] >= 0.0, name
         total += ds[name].values[-1]
-    cfg = res.config
-    r = cfg.rotor
-    Me = r.transverse_inertia_kg_m2 / r.bearing_distance_m**2
+    from rotordrop.analysis.invariants import mechanical_energy
 
-    def mech(i):
-        return (0.5 * Me * (ds.vx.values[i] ** 2 + ds.vy.values[i] ** 2)
-                + 0.5 * r.mass_kg * ds.vz.values[i] ** 2 + r.mass_kg * cfg.gravity_m_s2 * ds.z.values[i]
-                + 0.5 * r.polar_inertia_kg_m2 * ds.spin_speed.values[i] ** 2
-                + 0.5 * cfg.auxiliary_bearing.ring_inertia_kg_m2 * ds.inner_ring_speed.values[i] ** 2)
-
+    mech = mechanical_energy(ds, res.config)
     # Pick a sample without any contact, where the elastic energy is exactly zero.
     free = np.where((ds.normal_force.values == 0) & (ds.axial_force.values == 0))[0]
     i = free[-1]
-    balance = mech(i) + sum(ds[n].values[i] for n in (
+    balance = mech[i] + sum(ds[n].values[i] for n in (
         "energy_cylinder_friction", "energy_axial_friction", "energy_face_friction",
         "energy_ring_friction", "energy_damping")) - ds.work_unbalance.values[i]
     assert total > 1.0
-    assert balance == pytest.approx(mech(0), abs=1e-3 * total)
+    assert balance == pytest.approx(mech[0], abs=1e-3 * total)
 
 
 def test_paper_extreme_case_no_ring_torque_keeps_constant_whirl(preset):

@@ -39,11 +39,11 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     v_stick = cfg.solver.stick_velocity_m_s
     c = cfg.geometry.radial_clearance_m
     checks: dict[str, np.ndarray] = {}
-    ecc = ds["eccentricity"].values
+    # The deflections are the solver's own observables (r − c and −(z + g_a), clipped at 0).
     checks["radial_off_penetrating"] = (ds["radial_contact"].values == 0) & (
-        ecc - c > RADIAL_BAND_OF_CLEARANCE * c)
-    delta_a = -(ds["z"].values + cfg.geometry.axial_gap_m)
-    checks["axial_off_penetrating"] = (ds["axial_contact"].values == 0) & (delta_a > AXIAL_BAND_M)
+        ds["radial_deflection"].values > RADIAL_BAND_OF_CLEARANCE * c)
+    checks["axial_off_penetrating"] = (ds["axial_contact"].values == 0) & (
+        ds["axial_deflection"].values > AXIAL_BAND_M)
     if cfg.friction.coefficient > 0.0:
         checks["frictionless_sliding"] = (
             (ds["radial_contact"].values == 1) & (ds["normal_force"].values > 0.0)
@@ -52,7 +52,7 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     if "radial_contact_lower" in ds:
         c_l, mu_l = _lower_settings(cfg)
         checks["radial_off_penetrating_lower"] = (ds["radial_contact_lower"].values == 0) & (
-            ds["eccentricity_lower"].values - c_l > RADIAL_BAND_OF_CLEARANCE * c_l)
+            ds["radial_deflection_lower"].values > RADIAL_BAND_OF_CLEARANCE * c_l)
         if mu_l > 0.0:
             checks["frictionless_sliding_lower"] = (
                 (ds["radial_contact_lower"].values == 1) & (ds["normal_force_lower"].values > 0.0)

@@ -18,10 +18,6 @@ from .whirl import transition_time_paper, transition_time_sliding
 NAN = float("nan")
 
 
-def whirl_filter_length_s(cfg: Config) -> float:
-    return filter_length_s(cfg)
-
-
 def verdict_window(cfg: Config, t_end: float) -> tuple[float, float]:
     """The window of the whirl verdict: the paper's check window when the run reached the check
     time, else the run's end window."""
@@ -86,14 +82,13 @@ def first_time_above(t: np.ndarray, peak: np.ndarray, threshold: float) -> float
     return float(t[idx[0]]) if idx.size else NAN
 
 
-def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
-                      stats: dict[str, float]) -> dict[str, Any]:
+def touchdown_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float]) -> dict[str, Any]:
     """Metrics that other parts rely on (keys documented in the analysis issue), flat and
     JSON-ready; NaN where a metric does not exist for this run."""
     a = cfg.analysis
     t = ds["time"].values
     t_end = float(stats.get("t_reached_s", t[-1] if t.size else 0.0))
-    w = filtered_whirl_speed(t, ds["whirl_angle"].values, whirl_filter_length_s(cfg))
+    w = filtered_whirl_speed(t, ds["whirl_angle"].values, filter_length_s(cfg))
     had_contact = bool(np.isfinite(stats.get("first_radial_contact_s", NAN)))
     verdict, final = whirl_verdicts(ds, cfg, t_end, had_contact)
     end = t >= t[-1] - a.final_window_s - 1e-12
@@ -132,7 +127,7 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         "whirl_verdict_window_s": list(verdict_window(cfg, t_end)),
         "final_whirl_direction": final.direction,
         "final_whirl_kind": final.kind,
-        "whirl_filter_s": whirl_filter_length_s(cfg),
+        "whirl_filter_s": filter_length_s(cfg),
         "transition_time_s": tt,
         "transition_time_sliding_s": tt_s,
         "whirl_speed_all_mean_rad_s": all_mean,
@@ -177,7 +172,7 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
         out[f"energy_{path}_J"] = float(ds[f"energy_{path}"].values[-1])
     out["unbalance_work_J"] = float(ds["work_unbalance"].values[-1])
     if "whirl_angle_lower" in ds:
-        out.update(lower_bearing_metrics(ds, cfg, termination, stats, windows, t_end))
+        out.update(lower_bearing_metrics(ds, cfg, stats, windows, t_end))
         # The machine's verdict is the worse of its two ABs (the stop rule reads both).
         out["upper_whirl_direction"] = out["whirl_direction"]
         out["upper_whirl_kind"] = out["whirl_kind"]
@@ -191,14 +186,14 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, termination: str,
 WHIRL_SEVERITY = ("backward", "dry_whip", "backward_rub", "irregular", "forward", "no_contact")
 
 
-def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: dict[str, float],
+def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float],
                           windows: list[list[float]], t_end: float) -> dict[str, Any]:
     """Model B's lower AB: the same judgement as the upper one, keys prefixed ``lower_``."""
     from ..touchdown.pack import lower_bearing_values
 
     a = cfg.analysis
     t = ds["time"].values
-    w = filtered_whirl_speed(t, ds["whirl_angle_lower"].values, whirl_filter_length_s(cfg))
+    w = filtered_whirl_speed(t, ds["whirl_angle_lower"].values, filter_length_s(cfg))
     had = bool(np.isfinite(stats.get("first_radial_contact_lower_s", NAN)))
     verdict, final = whirl_verdicts(ds, cfg, t_end, had, "_lower")
     end = t >= t[-1] - a.final_window_s - 1e-12
@@ -233,6 +228,6 @@ def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, termination: str, stats: 
 def ensure_metrics(result):
     """The result with the analysis metrics in its summary (runs saved before they existed)."""
     if "whirl_direction" not in result.summary:
-        result.summary.update(touchdown_metrics(result.dataset, result.config, result.termination,
+        result.summary.update(touchdown_metrics(result.dataset, result.config,
                                                 result.stats))
     return result

@@ -12,7 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from .metrics import ensure_metrics, whirl_filter_length_s
+from ..touchdown.whirl import filter_length_s
+from .metrics import ensure_metrics
 from .table import study_frame
 from .whirl import filtered_whirl_speed
 
@@ -136,7 +137,7 @@ def plot_whirl(result, ax=None, window: Sequence[float] | None = None):
     ensure_metrics(result)
     ax = _axes(ax)
     ds = result.dataset
-    w = filtered_whirl_speed(ds.time.values, ds.whirl_angle.values, whirl_filter_length_s(result.config))
+    w = filtered_whirl_speed(ds.time.values, ds.whirl_angle.values, filter_length_s(result.config))
     sel = np.ones(ds.time.size, dtype=bool)
     if window is not None:
         sel = (ds.time.values >= window[0]) & (ds.time.values <= window[1])

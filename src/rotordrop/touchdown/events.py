@@ -68,6 +68,7 @@ from .layout import (
     S_Y,
     S_Z,
 )
+from .physics import polar_kinematics
 from .rhs import evaluate
 
 
@@ -242,8 +243,7 @@ def contact_event_rates(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.n
     if p[P_MODEL] == MODEL_B:
         contact_event_rates_b(y, mode, p, gd)
         return
-    r = np.sqrt(y[S_X] * y[S_X] + y[S_Y] * y[S_Y])
-    rdot = (y[S_X] * y[S_VX] + y[S_Y] * y[S_VY]) / r if r > 0.0 else 0.0
+    rdot = polar_kinematics(y[S_X], y[S_Y], y[S_VX], y[S_VY])[3]
     gd[EV_RADIAL] = rdot if mode[MD_RC] == 1 else -rdot
     gd[EV_AXIAL] = -y[S_VZ] if mode[MD_AC] == 1 else y[S_VZ]
 

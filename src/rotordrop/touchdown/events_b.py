@@ -70,6 +70,7 @@ from .layout_b import (
     PB_H_U,
     PB_LOWER_ON,
 )
+from .physics import polar_kinematics
 from .rhs_b import ab_point, evaluate_b
 
 N_IFACE = 6
@@ -257,8 +258,7 @@ def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np
         if not on:
             continue
         x, yy, vx, vy = ab_point(y, h)
-        r = np.sqrt(x * x + yy * yy)
-        rdot = (x * vx + yy * vy) / r if r > 0.0 else 0.0
+        rdot = polar_kinematics(x, yy, vx, vy)[3]
         gd[ev] = rdot if mode[slot] == 1 else -rdot
     gd[EV_AXIAL] = -y[B_VZ] if mode[MB_AC] == 1 else y[B_VZ]
 

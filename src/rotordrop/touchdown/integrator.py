@@ -117,10 +117,10 @@ EVENT_XTOL = 1e-11
 # within this fraction of the clearance (or axial gap) of zero.
 GRAZING_MARGIN = 1e-3
 # A candidate peak is located when the parabola through the three step points promises more
-# than this relative excess over the largest of them; the grazing search (Brent) stops at this
-# θ-tolerance.
+# than this relative excess over the largest of them.
 PEAK_EXCESS = 1e-6
-PEAK_XTOL = 1e-3
+# The grazing search (Brent) stops at this θ-tolerance.
+GRAZING_XTOL = 1e-3
 GOLDEN = 0.3819660112501051
 # Slots of the previous-step memory ``pk_s`` (its dense output lives in pk_y, pk_K, pk_mode).
 PK_T0, PK_H, PK_THETA, PK_HAVE = 0, 1, 2, 3
@@ -257,42 +257,31 @@ def _locate(
 
 
 @njit(cache=True, error_model="numpy")
-def _probe(
-    kind: int, idx: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
-    p: np.ndarray, theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
+def _minus_contact(
+    k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
+    theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
     work: np.ndarray, stats: np.ndarray,
 ) -> float:
-    """The quantity a Brent search maximises at θ: |peak channel idx| (kind 0), or minus the
-    contact function idx (kind 1, so that its minimum is found)."""
+    """−g_k at θ on the step's dense output (the grazing search maximises it)."""
     dense_state(y0, K, h, theta, ys)
     evaluate(t0 + theta * h, ys, mode, p, dys, os, work)
     stats[ST_RHS] += 1.0
-    if kind == 0:
-        return abs(os[PEAK_OBS[idx]])
     event_values(ys, mode, p, os, gs)
-    return -gs[idx]
+    return -gs[k]
 
 
 @njit(cache=True, error_model="numpy")
-def _brent_max(
-    kind: int, idx: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
-    p: np.ndarray, lo: float, hi: float, x0: float, ys: np.ndarray, dys: np.ndarray,
-    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
+def _deepest_point(
+    k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
+    x0: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
+    work: np.ndarray, stats: np.ndarray,
 ) -> tuple[float, float]:
-    """(θ, value) of the maximum of ``_probe`` on [lo, hi] (Brent 1973: golden section with
-    parabolic steps), started at x0; the ends are included as candidates."""
-    a = lo
-    b = hi
-    x = min(max(x0, lo), hi)
-    fx = _probe(kind, idx, t0, h, y0, K, mode, p, x, ys, dys, os, gs, work, stats)
-    best_x = x
-    best_f = fx
-    for xe in (lo, hi):
-        fe = _probe(kind, idx, t0, h, y0, K, mode, p, xe, ys, dys, os, gs, work, stats)
-        if fe > best_f:
-            best_x = xe
-            best_f = fe
-    # Minimise −f.
+    """(θ, g_k) at the minimum of contact function k inside the step (Brent 1973: golden section
+    with parabolic steps), started at the Hermite estimate x0. Both ends are known to be > 0."""
+    a = 0.0
+    b = 1.0
+    x = min(max(x0, 0.0), 1.0)
+    fx = _minus_contact(k, t0, h, y0, K, mode, p, x, ys, dys, os, gs, work, stats)
     w = x
     v = x
     fw = -fx
@@ -302,7 +291,7 @@ def _brent_max(
     e = 0.0
     for _ in range(60):
         m = 0.5 * (a + b)
-        tol1 = PEAK_XTOL * (hi - lo) + 1e-12
+        tol1 = GRAZING_XTOL + 1e-12
         tol2 = 2.0 * tol1
         if abs(x - m) <= tol2 - 0.5 * (b - a):
             break
@@ -326,11 +315,8 @@ def _brent_max(
             e = (a - x) if x >= m else (b - x)
             d = GOLDEN * e
         u = x + d if abs(d) >= tol1 else x + (tol1 if d > 0.0 else -tol1)
-        u = min(max(u, lo), hi)
-        fu = -_probe(kind, idx, t0, h, y0, K, mode, p, u, ys, dys, os, gs, work, stats)
-        if -fu > best_f:
-            best_f = -fu
-            best_x = u
+        u = min(max(u, 0.0), 1.0)
+        fu = -_minus_contact(k, t0, h, y0, K, mode, p, u, ys, dys, os, gs, work, stats)
         if fu <= fxm:
             if u >= x:
                 a = x
@@ -355,7 +341,7 @@ def _brent_max(
             elif fu <= fv or v == x or v == w:
                 v = u
                 fv = fu
-    return best_x, best_f
+    return x, fxm
 
 
 @njit(cache=True, error_model="numpy")
@@ -394,10 +380,10 @@ def _grazing(
              + (-2.0 * t3 + 3.0 * t2) * g1 + (t3 - t2) * m1)
     if g_est > margin:
         return 2.0
-    th_min, neg = _brent_max(1, k, t, h, y, K, mode, p, 0.0, 1.0, th, ys, dys, os, gs, work, stats)
-    if -neg > 0.0:
+    th_min, g_min = _deepest_point(k, t, h, y, K, mode, p, th, ys, dys, os, gs, work, stats)
+    if g_min > 0.0:
         return 2.0
-    return _locate(k, t, h, y, K, mode, p, g0, -neg, th_min, ys, dys, os, gs, work, stats)
+    return _locate(k, t, h, y, K, mode, p, g0, g_min, th_min, ys, dys, os, gs, work, stats)
 
 
 @njit(cache=True, error_model="numpy")
@@ -483,14 +469,20 @@ def _sample_step(
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _rises_then_falls(j: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+    """Channel j rose over the previous step and falls over this one: a maximum in between."""
+    va = pk_s[PK_VS + j]
+    vb = pk_s[PK_VS + N_PEAK + j]
+    return vb >= va and v_end[j] <= v_start[j] and (vb > va or v_start[j] > v_end[j])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _peak_candidate(v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
-    """Whether any channel rose over the previous step and falls over this one (cheap test)."""
+    """Whether any channel has a maximum at the junction (the cheap test before the search)."""
     if pk_s[PK_HAVE] == 0.0:
         return False
     for j in range(N_PEAK):
-        va = pk_s[PK_VS + j]
-        vb = pk_s[PK_VS + N_PEAK + j]
-        if vb >= va and v_end[j] <= v_start[j] and (vb > va or v_start[j] > v_end[j]):
+        if _rises_then_falls(j, v_start, v_end, pk_s):
             return True
     return False
 
@@ -524,13 +516,11 @@ def _locate_peaks(
     n_q = 0
     have = (False, False)
     for j in range(N_PEAK):
-        va = pk_s[PK_VS + j]
-        vb_prev = pk_s[PK_VS + N_PEAK + j]
-        vs = v_start[j]
-        vc = v_end[j]
-        if not (vb_prev >= va and vc <= vs and (vb_prev > va or vs > vc)):
+        if not _rises_then_falls(j, v_start, v_end, pk_s):
             continue
-        vb = max(vb_prev, vs)
+        va = pk_s[PK_VS + j]
+        vc = v_end[j]
+        vb = max(pk_s[PK_VS + N_PEAK + j], v_start[j])
         if vb <= 0.0:
             continue
         t_v, v_v = _vertex(ta, va, tb, vb, tc, vc)

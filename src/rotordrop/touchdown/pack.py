@@ -168,31 +168,26 @@ def initial_state(cfg: Config) -> np.ndarray:
 def initial_contact_problems(cfg: Config) -> list[tuple[str, object, str]]:
     """(key, value, allowed) for an initial state that starts inside an AB (the rotor would be
     launched by an elastic force of its own making); empty when it starts clear, or when
-    ``initial_state.allow_initial_contact`` says the user means it."""
+    ``initial_state.allow_initial_contact`` says the user means it. The geometry is the one the
+    solver starts from: the contact flags of ``initial_mode``."""
     s = cfg.initial_state
     if s.allow_initial_contact:
         return []
+    mode = initial_mode(initial_state(cfg), pack_parameters(cfg), s.inner_ring_speed_rad_s)
+    flags = dict(zip([name for name, _, _ in mode_fields(cfg)], mode, strict=True))
+    hint = "; set initial_state.allow_initial_contact = true to start in contact on purpose"
     out: list[tuple[str, object, str]] = []
-    hint = " (set initial_state.allow_initial_contact = true to start in contact on purpose)"
-    if cfg.model == "B":
-        from .rhs_b import ab_offset
-
-        points = [("", cfg.rotor.bearing_distance_m, cfg.geometry.radial_clearance_m)]
-        if cfg.lower_bearing.enabled:
-            points.append(("lower ", -(cfg.rotor.lower_bearing_distance_m or 0.0),
-                           lower_bearing_values(cfg)["clearance_m"]))
-        for name, h, c in points:
-            x, y = ab_offset(s.x_m, s.y_m, s.tilt_x_rad, s.tilt_y_rad, h)
-            if np.hypot(x, y) > c:
-                out.append(("initial_state", {"x_m": s.x_m, "y_m": s.y_m, "tilt_x_rad": s.tilt_x_rad,
-                                              "tilt_y_rad": s.tilt_y_rad},
-                            f"the {name}AB point starts at r = {np.hypot(x, y):.6g} m, beyond its "
-                            f"clearance {c:.6g} m{hint}"))
-    elif np.hypot(s.x_m, s.y_m) > cfg.geometry.radial_clearance_m:
-        out.append(("initial_state.x_m, y_m", (s.x_m, s.y_m),
-                    f"r = {np.hypot(s.x_m, s.y_m):.6g} m must not exceed the radial clearance "
-                    f"{cfg.geometry.radial_clearance_m:.6g} m{hint}"))
-    if s.z_m < -cfg.geometry.axial_gap_m:
+    where = {"radial_contact": "the AB", "radial_contact_lower": "the lower AB"}
+    for flag, name in where.items():
+        if flags.get(flag) == 1:
+            c = (cfg.geometry.radial_clearance_m if flag == "radial_contact"
+                 else lower_bearing_values(cfg)["clearance_m"])
+            value = {"x_m": s.x_m, "y_m": s.y_m}
+            if cfg.model == "B":
+                value |= {"tilt_x_rad": s.tilt_x_rad, "tilt_y_rad": s.tilt_y_rad}
+            out.append(("initial_state", value, f"the rotor starts inside {name}: its AB point "
+                        f"lies beyond the radial clearance {c:.6g} m{hint}"))
+    if flags.get("axial_contact") == 1:
         out.append(("initial_state.z_m", s.z_m, f"must be >= -axial_gap_m = "
                     f"{-cfg.geometry.axial_gap_m:.6g} m (the end face){hint}"))
     return out

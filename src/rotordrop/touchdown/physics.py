@@ -24,6 +24,16 @@ def unbalance_force(U: float, spin_speed: float, spin_angle: float) -> tuple[flo
 
 
 @njit(cache=True, error_model="numpy")
+def polar_kinematics(x: float, y: float, vx: float, vy: float) -> tuple[float, float, float, float, float]:
+    """(r, n_x, n_y, ṙ, r α̇) of an AB-plane point: eccentricity, its unit normal, radial rate and
+    tangential speed (model.md Eq. 1.2); at r = 0 the normal is +x and both rates are 0."""
+    r = np.sqrt(x * x + y * y)
+    if r > 0.0:
+        return r, x / r, y / r, (x * vx + y * vy) / r, (x * vy - y * vx) / r
+    return r, 1.0, 0.0, 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
 def lateral_acceleration_model_a(
     Fx: float, Fy: float, vx: float, vy: float, M_e: float, G: float
 ) -> tuple[float, float]:

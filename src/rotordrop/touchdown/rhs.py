@@ -98,6 +98,7 @@ from .physics import (
     coulomb_slip_force,
     face_slip_velocity,
     lateral_acceleration_model_a,
+    polar_kinematics,
     ring_friction_torque,
     sliding_velocity,
     sopanen_damped_force,
@@ -142,17 +143,7 @@ def evaluate(
     lateral_face = p[P_FACE_LATERAL] == 1.0
 
     # ---- kinematics (model.md Eq. 1.2) -------------------------------------------------
-    r = np.sqrt(x * x + yy * yy)
-    if r > 0.0:
-        nx = x / r
-        ny = yy / r
-        rdot = (x * vx + yy * vy) / r
-        r_ad = (x * vy - yy * vx) / r  # r α̇
-    else:
-        nx = 1.0
-        ny = 0.0
-        rdot = 0.0
-        r_ad = 0.0
+    r, nx, ny, rdot, r_ad = polar_kinematics(x, yy, vx, vy)  # r_ad = r α̇
     tx = -ny
     ty = nx
     alpha_dot = r_ad / r if r > 1e-3 * c else 0.0

@@ -140,6 +140,7 @@ from .layout_b import (
 from .physics import (
     coulomb_slip_force,
     face_slip_velocity,
+    polar_kinematics,
     ring_friction_torque,
     sliding_velocity,
     sopanen_damped_force,
@@ -187,14 +188,7 @@ def _bearing(
     c = p[PB_CLEAR] if k == 0 else p[PB_CLEAR_L]
     row = PB_ROW + k * ROW_SIZE
     x, yy, vx, vy = ab_point(y, h)
-    r = np.sqrt(x * x + yy * yy)
-    if r > 0.0:
-        nx = x / r
-        ny = yy / r
-        rdot = (x * vx + yy * vy) / r
-        r_ad = (x * vy - yy * vx) / r
-    else:
-        nx, ny, rdot, r_ad = 1.0, 0.0, 0.0, 0.0
+    r, nx, ny, rdot, r_ad = polar_kinematics(x, yy, vx, vy)
     ad = r_ad / r if r > 1e-3 * c else 0.0
     bd = y[B_BD] if k == 0 else y[B_BD_L]
     dv = sliding_velocity(r_ad, p[PB_R_J], Om, R_i, bd)

@@ -141,7 +141,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     if k > 1:
         from ..analysis.metrics import touchdown_metrics
 
-        res.summary.update(touchdown_metrics(ds, cfg, termination, res.stats))
+        res.summary.update(touchdown_metrics(ds, cfg, res.stats))
     from ..analysis.invariants import check_invariants
 
     reasons = [f"numerical failure: {termination}"] if res.is_numerical_failure else []
