@@ -58,7 +58,7 @@ def run_attributes(result: Result, command: str | None = None) -> dict[str, str]
 
     cfg = result.config
     refs = [preset_citation(cfg.parameter_set)] if cfg.parameter_set in available_presets() else []
-    refs.append("rotordrop model reconstruction: shared/design/model.md")
+    refs.append(f"rotordrop {__version__} touchdown model: docs/model.md of the rotordrop source")
     now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     cmd = command if command is not None else " ".join(Path(a).name if i == 0 else a
                                                        for i, a in enumerate(sys.argv))

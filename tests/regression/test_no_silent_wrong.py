@@ -67,6 +67,23 @@ def test_the_two_lost_flag_cases_of_the_recheck(ctf, divisor):
     assert res.summary["transition_time_s"] < 1.5  # 7.6 s and 15.9 s with the lost flags
 
 
+@pytest.mark.slow
+def test_a_slip_direction_chosen_wrong_at_a_release_is_turned():
+    """A drop of the validation Monte Carlo (c_Tf = 0.3): at 0.973 s the end-face slip
+    reversed, the reversal chose the wrong direction and the face then slid against its mode
+    for the rest of the run, creating 297 J (caught by the invariants). The solver now switches
+    such an interface through its event; the run is valid and no sample slides the wrong way."""
+    cfg = rd.load_preset("sun2021_calibrated").with_overrides({
+        CTF: 0.3, "initial_state.vy_m_s": -0.00031348934102436654,
+        "initial_state.x_m": 5.36305062634865e-06, "rotor.unbalance_kg_m": 0.004966059400816684})
+    res = rd.simulate(cfg)
+    assert res.is_valid, res.summary["invalid_reasons"]
+    assert res.stats["n_slip_repairs"] >= 1
+    bad = contact_state_violations(res.dataset, cfg)
+    assert bad["face_sliding_against_its_direction"] == 0
+    assert res.dataset["energy_face_friction"].values.min() >= 0.0
+
+
 def test_peaks_do_not_depend_on_output_rate_or_run_length(preset):
     """The first-window maximum is located on the dense output: output rates 1/10/100 kHz and
     t_end 0.2/1 s move it by ≤ 0.05 % (it moved by up to 0.9 % when sampled)."""

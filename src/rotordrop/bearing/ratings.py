@@ -2,9 +2,8 @@
 
 Used only when the user gives no catalogue value; every estimate is flagged as such. Table
 values are those of the standards' tables for single-row radial (deep-groove) and
-angular-contact ball bearings, as quoted in model.md §10 and calibration-notes.md §2 (which
-agree on f_c = 47.8 at γ = 0.0545 and f0 = 15.8 at γ = 0.055); check them against the standards
-before a design release.
+angular-contact ball bearings (f_c = 47.8 at γ = 0.0545 and f0 = 15.8 at γ = 0.055, docs/model.md
+§9.4); check them against the standards before a design release.
 """
 
 from __future__ import annotations

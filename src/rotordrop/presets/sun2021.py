@@ -1,8 +1,8 @@
 """Sun, Yang, Zhao, Yan & Shi (2021): the HTR-10 helium-circulator rotor on a duplex AB.
 
 The paper's equations and most of its parameters were lost. Values come from the surviving
-text ([PAPER]), the literature ([LIT]) or the reconstruction's own assumptions, documented in
-``shared/design/model.md`` §10.2, which were chosen so that the model shows the paper's
+text ([PAPER]), the literature ([LIT]) or rotordrop's own assumptions, documented in
+docs/model.md §10.2, which were chosen so that the model shows the paper's
 qualitative picture. Replace the assumed values with the machine's data when they exist.
 """
 

@@ -25,6 +25,7 @@ from .events_b import (
     contact_event_scales_b,
     event_values_b,
     settle_modes_b,
+    turn_slip_b,
 )
 from .layout import (
     EV_AX,
@@ -96,6 +97,10 @@ def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, 
         g[k] = 1.0  # the lower-bearing events of model B never fire here
 
 
+# A slip velocity below this (m/s, rad/s) is zero for the choice of a slip direction.
+ZERO_SLIP = 1e-6
+
+
 @njit(cache=True, error_model="numpy")
 def _sign(v: float) -> int:
     return 1 if v > 0.0 else (-1 if v < 0.0 else 0)
@@ -124,6 +129,39 @@ def _try_stick(
     if s == 0:
         s = _sign(velocity) if velocity != 0.0 else 1
     mode[k] = s
+
+
+@njit(cache=True, error_model="numpy")
+def _interface(ev: int, y: np.ndarray, o: np.ndarray) -> tuple[int, float]:
+    """(mode slot, slip velocity) of the friction interface of event ``ev``."""
+    if ev == EV_FACE:
+        return MD_FACE, o[O_VE]
+    if ev == EV_RING:
+        return MD_RING, y[S_BD]
+    if ev == EV_AX:
+        return MD_AX, y[S_VZ]
+    return MD_CYL, o[O_DV]
+
+
+@njit(cache=True, error_model="numpy")
+def turn_slip(
+    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
+    o: np.ndarray, work: np.ndarray, stick_velocity: float,
+) -> bool:
+    """If the interface of event ``ev`` slips faster than ``stick_velocity`` against its mode's
+    direction, turn the mode to the actual direction (and settle the others); False otherwise.
+
+    A slip direction chosen at a release can turn out wrong once coupled interfaces change;
+    sticking it there (the ordinary event) would hold a slip of centimetres per second."""
+    if p[P_MODEL] == MODEL_B:
+        return turn_slip_b(ev, t, y, mode, p, dy, o, work, stick_velocity)
+    evaluate(t, y, mode, p, dy, o, work)
+    k, vel = _interface(ev, y, o)
+    if mode[k] == 0 or mode[k] * vel >= 0.0 or abs(vel) <= stick_velocity:
+        return False
+    mode[k] = _sign(vel)
+    settle_modes(t, y, mode, p, dy, o, work)
+    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -173,17 +211,7 @@ def apply_event(
             else:
                 mode[MD_FACE] = _sign(ve)
     else:
-        k = MD_CYL
-        vel = o[O_DV]
-        if ev == EV_FACE:
-            k = MD_FACE
-            vel = o[O_VE]
-        elif ev == EV_RING:
-            k = MD_RING
-            vel = y[S_BD]
-        elif ev == EV_AX:
-            k = MD_AX
-            vel = y[S_VZ]
+        k, vel = _interface(ev, y, o)
         if mode[k] != 0:
             # Slip velocity reached zero: stick, or reverse if the bound cannot hold.
             _try_stick(k, t, y, mode, p, dy, o, work, -mode[k] * 1.0)
@@ -228,6 +256,19 @@ def settle_modes(
                 mode[k] = s if s != 0 else 1
                 changed = True
                 break
+        if changed:
+            continue
+        # An interface slipping at (nearly) zero speed has only the forces to say which way it
+        # goes; with the others now settled, ask again (stick if its bound holds).
+        for i in range(4):  # checks and vel list the interfaces in the same order
+            k, _, _, active = checks[i]
+            v = vel[i][1]
+            if active and mode[k] != 0 and abs(v) < ZERO_SLIP:
+                before = mode[k]
+                _try_stick(k, t, y, mode, p, dy, o, work, v)
+                if mode[k] != before:
+                    changed = True
+                    break
         if not changed:
             return
 

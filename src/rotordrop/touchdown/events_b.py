@@ -74,6 +74,7 @@ from .physics import polar_kinematics
 from .rhs_b import ab_point, evaluate_b
 
 N_IFACE = 6
+ZERO_SLIP = 1e-6  # a slip velocity below this (m/s, rad/s) is zero for choosing a direction
 IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L, IF_AX = range(N_IFACE)
 
 
@@ -246,8 +247,35 @@ def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy:
                 mode[slot] = s if s != 0 else 1
                 changed = True
                 break
+        if changed:
+            continue
+        # Zero-speed slips take their direction from the forces: ask again with the others
+        # settled (model A's settle_modes).
+        for i in range(N_IFACE):
+            slot, _, _, vel, act = _iface(i, y, mode, p, o)
+            if act and mode[slot] != 0 and abs(vel) < ZERO_SLIP:
+                before = mode[slot]
+                _try_stick_b(i, t, y, mode, p, dy, o, work, vel)
+                if mode[slot] != before:
+                    changed = True
+                    break
         if not changed:
             return
+
+
+@njit(cache=True, error_model="numpy")
+def turn_slip_b(
+    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
+    o: np.ndarray, work: np.ndarray, stick_velocity: float,
+) -> bool:
+    """Model B's ``events.turn_slip``: the interface's slip direction from its slip velocity."""
+    evaluate_b(t, y, mode, p, dy, o, work)
+    slot, _, _, vel, _ = _iface(_iface_of_event(ev), y, mode, p, o)
+    if mode[slot] == 0 or mode[slot] * vel >= 0.0 or abs(vel) <= stick_velocity:
+        return False
+    mode[slot] = 1 if vel > 0.0 else -1
+    settle_modes_b(t, y, mode, p, dy, o, work)
+    return True
 
 
 @njit(cache=True, error_model="numpy")

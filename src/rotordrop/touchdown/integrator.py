@@ -12,7 +12,9 @@ Dormand & Prince 1980, as in MATLAB ``ode45`` and SciPy ``RK45``). Features:
   hide the next touchdown), a grazing double crossing inside one step found from the cubic
   Hermite estimate of the contact function, and every contact flag checked against the
   geometry after each step (a disagreement is switched through the ordinary event and counted
-  as a repair), so no contact state contradicts the geometry;
+  as a repair), so no contact state contradicts the geometry; likewise a friction interface
+  whose slip runs against its assumed direction (or whose stick bound is exceeded) after its
+  function was already at or below zero is switched by its ordinary event;
 * output resampled at a fixed rate from the dense output, with peak-hold channels that record
   the largest |value| between two samples; a local maximum of a channel is located on the dense
   output of the two steps around it (Brent), so peaks depend neither on the output rate nor on
@@ -29,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events import apply_event, contact_event_rates, contact_event_scales, event_values
+from .events import apply_event, contact_event_rates, contact_event_scales, event_values, turn_slip
 from .layout import (
     CONTACT_EVENTS,
     EV_AXIAL,
@@ -58,6 +60,7 @@ from .layout import (
     ST_REJ,
     ST_REPAIRS,
     ST_RHS,
+    ST_SLIP_REPAIRS,
     ST_STATUS,
     ST_T_AC,
     ST_T_CONTACT,
@@ -420,6 +423,27 @@ def _repair_contacts(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f
 
 
 @njit(cache=True, error_model="numpy")
+def _repair_slips(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
+                  o_cur: np.ndarray, g_cur: np.ndarray, g_start: np.ndarray, scale: np.ndarray,
+                  work: np.ndarray, sv: np.ndarray, stats: np.ndarray) -> None:
+    """Apply the event of every friction interface whose function started a step at or below
+    zero and went further below it: a slip running against its assumed direction, or a stick
+    whose bound is exceeded, that no crossing can reveal any more (a slip direction chosen at a
+    release can turn out wrong once the coupled interfaces move). A slip faster than the stick
+    velocity is turned to its actual direction; anything slower goes through the ordinary event
+    (stick, or turn), so its friction dissipates again."""
+    for k in range(N_EVENT):
+        if scale[k] == 0.0 and g_start[k] <= 0.0 and g_cur[k] < g_start[k]:
+            if turn_slip(k, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK]):
+                evaluate(t, y, mode, p, f, o_cur, work)
+                stats[ST_RHS] += 1.0
+                event_values(y, mode, p, o_cur, g_cur)
+            else:
+                _switch(k, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
+            stats[ST_SLIP_REPAIRS] += 1.0
+
+
+@njit(cache=True, error_model="numpy")
 def _record_peak(j: int, t_pk: float, v: float, out_peak: np.ndarray, peak: np.ndarray,
                  ptr: np.ndarray, dt_out: float, stats: np.ndarray) -> None:
     """Put a located peak into the peak-hold sample whose interval (t_{k−1}, t_k] holds it."""
@@ -714,6 +738,7 @@ def integrate(
         stats[ST_ACC] += 1.0
         for j in range(N_PEAK):
             v_start[j] = abs(o_cur[PEAK_OBS[j]])
+        drift = False
         if first >= 0:
             g_start[:] = g_cur
             t_ev = t + theta_first * h
@@ -754,10 +779,18 @@ def integrate(
             _remember_step(t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             dt = h
             t = t_final if last else t + h
+            drift = False
+            for k in range(N_EVENT):
+                if scale[k] == 0.0 and g_cur[k] <= 0.0 and g_new[k] < g_cur[k]:
+                    drift = True
+            if drift:
+                g_start[:] = g_cur
             y[:] = ynew
             f[:] = K[6]
             o_cur[:] = o_new
             g_cur[:] = g_new
+            if drift:
+                _repair_slips(t, y, mode, p, f, o_cur, g_cur, g_start, scale, work, sv, stats)
             # PI step-size control.
             e = max(err, 1e-10)
             fac = SAFETY * e ** (-PI_ALPHA) * err_old**PI_BETA
@@ -767,7 +800,8 @@ def integrate(
             if not last:
                 h *= fac
             err_old = max(err, 1e-4)
-        if first >= 0 or g_cur[EV_RADIAL] < 0.0 or g_cur[EV_AXIAL] < 0.0 or g_cur[EV_RADIAL_L] < 0.0:
+        if (first >= 0 or drift or g_cur[EV_RADIAL] < 0.0 or g_cur[EV_AXIAL] < 0.0
+                or g_cur[EV_RADIAL_L] < 0.0):
             _repair_contacts(t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             contact_event_rates(y, mode, p, gd_cur)
         else:

@@ -189,12 +189,13 @@ STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_contact_repairs", "contact flags set from the geometry after a step (a missed crossing)"),
     ("n_grazing_contacts", "contact changes found inside a step whose ends agree (grazing)"),
     ("n_peaks_located", "peaks of the peak-hold channels located on the dense output"),
+    ("n_slip_repairs", "friction interfaces switched after slipping against their direction"),
 )
 N_STAT = len(STAT_FIELDS)
 (
     ST_ACC, ST_REJ, ST_RHS, ST_EVENTS, ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_T_INVALID,
     ST_T_CONTACT, ST_STATUS, ST_FN_MAX, ST_NRC_L, ST_T_RC_L, ST_T_INV, ST_T_INV_L, ST_REPAIRS,
-    ST_GRAZING, ST_PEAKS,
+    ST_GRAZING, ST_PEAKS, ST_SLIP_REPAIRS,
 ) = range(N_STAT)
 
 STATUS_RUNNING, STATUS_MAX_STEPS, STATUS_UNDERFLOW, STATUS_NAN, STATUS_FORCE, STATUS_INVALID = (
