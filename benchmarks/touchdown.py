@@ -89,7 +89,10 @@ def main() -> None:
     # preset run as model B (one AB, free centre of mass).
     b_pre = load_preset("sun2021_b")
     simulate(b_pre.with_overrides({"stop.t_end_s": 0.01}))
-    t_b_fwd, r_b_fwd = _best(lambda: simulate(b_pre), repeat=2)
+    # By the paper's criterion its lower AB is in a backward rub at 0.5 s, which stops the run;
+    # the dry-whip stop rule keeps this row the 20 s timing it has always been.
+    b_20s = b_pre.with_overrides({"stop.backward_whirl_rule": "dry_whip"})
+    t_b_fwd, r_b_fwd = _best(lambda: simulate(b_20s), repeat=2)
     t_b_bwd, r_b_bwd = _best(lambda: simulate(b_pre.with_overrides(
         {"auxiliary_bearing.friction_torque_coefficient": 2.0})), repeat=3)
     t_b_one, r_b_one = _best(lambda: simulate(fwd.with_overrides({"model": "B"})), repeat=2)

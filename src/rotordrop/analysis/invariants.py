@@ -59,9 +59,11 @@ def mechanical_energy(ds: xr.Dataset, cfg: Config) -> np.ndarray:
     return e + 0.5 * m_e * (ds["vx"].values ** 2 + ds["vy"].values ** 2)
 
 
-def energy_balance(ds: xr.Dataset, cfg: Config) -> tuple[np.ndarray, float]:
-    """(residual per sample, the energy turned over that it is measured against), in J."""
-    e = mechanical_energy(ds, cfg)
+def energy_balance(ds: xr.Dataset, cfg: Config,
+                   e: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+    """(residual per sample, the energy turned over that it is measured against), in J; ``e``
+    is the mechanical energy if the caller has it."""
+    e = mechanical_energy(ds, cfg) if e is None else e
     dissipated = sum(ds[f"energy_{k}"].values for k in DISSIPATION_PATHS)
     w_u = ds["work_unbalance"].values
     residual = e + ds["work_contact_elastic"].values + dissipated - w_u - e[0]
@@ -94,7 +96,8 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
                            f"(first at {bad[key + '_first_s']:.6g} s)")
     if ds.sizes.get("time", 0) < 2:
         return reasons
-    residual, scale = energy_balance(ds, cfg)
+    mech = mechanical_energy(ds, cfg)
+    residual, scale = energy_balance(ds, cfg, mech)
     tol = ENERGY_BALANCE_TOLERANCE * max(scale, 1e-300)
     for k in DISSIPATION_PATHS:
         d = ds[f"energy_{k}"].values
@@ -110,7 +113,7 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     jp = cfg.rotor.polar_inertia_kg_m2
     spin = ds["spin_speed"].values
     gain = 0.5 * jp * (spin ** 2 - spin[0] ** 2)
-    other0 = mechanical_energy(ds, cfg)[0] - 0.5 * jp * spin[0] ** 2
+    other0 = mech[0] - 0.5 * jp * spin[0] ** 2
     m, g = cfg.rotor.mass_kg, cfg.gravity_m_s2
     available = (other0 + np.maximum.accumulate(ds["work_unbalance"].values)
                  + m * g * (ds["z"].values[0] - np.minimum.accumulate(ds["z"].values)) + tol)

@@ -613,8 +613,7 @@ def _remember_step(
     v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
     pk_mode: np.ndarray, pk_s: np.ndarray,
 ) -> None:
-    pk_y[:] = y
-    pk_K[:, :] = K
+    pk_y[:] = y  # the stages are not copied: the integrator swaps its K with pk_K
     pk_mode[:] = mode
     pk_s[PK_T0] = t
     pk_s[PK_H] = h
@@ -673,6 +672,7 @@ def integrate(
     err_old = h_state[1]
     rejected_last = h_state[2] != 0.0
     contact_event_rates(y, mode, p, gd_cur)
+    swapped = False
 
     while t < t_return and t < t_final:
         if stats[ST_ACC] + stats[ST_REJ] >= max_steps:
@@ -756,6 +756,8 @@ def integrate(
                               tq, vq)
             _remember_step(t, h, theta_first, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode,
                            pk_s)
+            K, pk_K = pk_K, K
+            swapped = not swapped
             dt = t_ev - t
             t = t_ev
             y[:] = ys
@@ -777,6 +779,9 @@ def integrate(
                 _locate_peaks(t, h, 1.0, y, K, mode, p, v_start, v_end, pk_y, pk_K, pk_mode, pk_s,
                               out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats, tq, vq)
             _remember_step(t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
+            f[:] = K[6]
+            K, pk_K = pk_K, K  # this step's stages are now the remembered ones
+            swapped = not swapped
             dt = h
             t = t_final if last else t + h
             drift = False
@@ -786,7 +791,6 @@ def integrate(
             if drift:
                 g_start[:] = g_cur
             y[:] = ynew
-            f[:] = K[6]
             o_cur[:] = o_new
             g_cur[:] = g_new
             if drift:
@@ -830,10 +834,12 @@ def integrate(
             stats[ST_STATUS] = STATUS_FORCE
             break
 
+    if swapped:
+        # The remembered stages sit in this call's own buffer: hand them back in the caller's.
+        K[:, :] = pk_K
     if stats[ST_STATUS] == STATUS_RUNNING and t >= t_final:
         # Close the run with the sample at t_final, if it falls on the output grid.
-        K[:, :] = 0.0
-        _write_outputs(t, t, 1.0, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak, ptr,
+        _write_outputs(t, t, 1.0, y, np.zeros((7, n)), mode, p, out_y, out_o, out_mode, out_peak, peak, ptr,
                        dt_out, ys, dys, os, work, stats, True)
     h_state[0] = h
     h_state[1] = err_old

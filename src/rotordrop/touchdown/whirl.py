@@ -80,9 +80,10 @@ def classify_whirl(
         return WhirlVerdict("irregular", "irregular", nan, 0)
     mean = float((np.interp(t1, t, whirl_angle) - np.interp(t0, t, whirl_angle)) / (t1 - t0))
     # Filtered on the data up to t1 only, so that the verdict at the check time is the same
-    # whether the run stopped there or went on.
-    upto = t <= t1 + 1e-12
-    w = filtered_whirl_speed(t[upto], whirl_angle[upto], filter_s)[win[upto]]
+    # whether the run stopped there or went on; samples before t0 − filter_s/2 cannot enter
+    # the window's averages, so they are left out (the same numbers, less work).
+    near = (t <= t1 + 1e-12) & (t >= t0 - 0.5 * filter_s - 2.0 * (t[1] - t[0]))
+    w = filtered_whirl_speed(t[near], whirl_angle[near], filter_s)[win[near]]
     signs = np.sign(w[w != 0.0])
     changes = int(np.count_nonzero(signs[1:] != signs[:-1]))
     if changes >= 2 or mean == 0.0 or not np.isfinite(mean):
