@@ -52,39 +52,40 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     ``cylinder_sliding_against_its_direction``, ``face_sliding_against_its_direction`` and, for
     model B's lower AB, the ``_lower`` versions.
     """
-    t = ds["time"].values
+    var = ds.variables  # plain arrays: no DataArray per access
+    t = var["time"].values
     v_stick = cfg.solver.stick_velocity_m_s
     c = cfg.geometry.radial_clearance_m
     checks: dict[str, np.ndarray] = {}
     # The deflections are the solver's own observables (r − c and −(z + g_a), clipped at 0).
-    checks["radial_off_penetrating"] = (ds["radial_contact"].values == 0) & (
-        ds["radial_deflection"].values > RADIAL_BAND_OF_CLEARANCE * c)
-    checks["axial_off_penetrating"] = (ds["axial_contact"].values == 0) & (
-        ds["axial_deflection"].values > AXIAL_BAND_M)
+    checks["radial_off_penetrating"] = (var["radial_contact"].values == 0) & (
+        var["radial_deflection"].values > RADIAL_BAND_OF_CLEARANCE * c)
+    checks["axial_off_penetrating"] = (var["axial_contact"].values == 0) & (
+        var["axial_deflection"].values > AXIAL_BAND_M)
     if cfg.friction.coefficient > 0.0:
         checks["frictionless_sliding"] = (
-            (ds["radial_contact"].values == 1) & (ds["normal_force"].values > 0.0)
-            & (np.abs(ds["sliding_velocity"].values) > v_stick)
-            & (ds["tangential_friction"].values == 0.0))
+            (var["radial_contact"].values == 1) & (var["normal_force"].values > 0.0)
+            & (np.abs(var["sliding_velocity"].values) > v_stick)
+            & (var["tangential_friction"].values == 0.0))
     # A slipping interface must slip the way its mode says, or its friction creates energy.
     for flag, slot, velocity in (("radial_contact", "cylinder_mode", "sliding_velocity"),
                                  ("axial_contact", "face_mode", "face_slip_velocity"),
                                  ("radial_contact_lower", "cylinder_mode_lower",
                                   "sliding_velocity_lower")):
         if slot in ds and velocity in ds and flag in ds:
-            m = ds[slot].values
+            m = var[slot].values
             checks[f"{slot.replace('_mode', '')}_sliding_against_its_direction"] = _longer_than(
-                t, (ds[flag].values == 1) & (m != 0) & (m * ds[velocity].values < -v_stick),
+                t, (var[flag].values == 1) & (m != 0) & (m * var[velocity].values < -v_stick),
                 WRONG_WAY_SLIP_S)
     if "radial_contact_lower" in ds:
         c_l, mu_l = _lower_settings(cfg)
-        checks["radial_off_penetrating_lower"] = (ds["radial_contact_lower"].values == 0) & (
-            ds["radial_deflection_lower"].values > RADIAL_BAND_OF_CLEARANCE * c_l)
+        checks["radial_off_penetrating_lower"] = (var["radial_contact_lower"].values == 0) & (
+            var["radial_deflection_lower"].values > RADIAL_BAND_OF_CLEARANCE * c_l)
         if mu_l > 0.0:
             checks["frictionless_sliding_lower"] = (
-                (ds["radial_contact_lower"].values == 1) & (ds["normal_force_lower"].values > 0.0)
-                & (np.abs(ds["sliding_velocity_lower"].values) > v_stick)
-                & (ds["tangential_friction_lower"].values == 0.0))
+                (var["radial_contact_lower"].values == 1) & (var["normal_force_lower"].values > 0.0)
+                & (np.abs(var["sliding_velocity_lower"].values) > v_stick)
+                & (var["tangential_friction_lower"].values == 0.0))
     out: dict[str, Any] = {}
     for name, bad in checks.items():
         idx = np.flatnonzero(bad)

@@ -40,33 +40,35 @@ def mechanical_energy(ds: xr.Dataset, cfg: Config) -> np.ndarray:
     with M_e = J_d / l²; model B (Eq. 2.3): ½ m |v_G|² + ½ J_d |ψ̇|² + ½ m ż² + m g z + ½ J_p Ω²
     + ½ J_IR β̇² per AB. The gyroscopic terms do no work.
     """
+    var = ds.variables  # plain arrays: no DataArray per access
     r = cfg.rotor
     m, g = r.mass_kg, cfg.gravity_m_s2
-    e = (0.5 * m * ds["vz"].values ** 2 + m * g * ds["z"].values
-         + 0.5 * r.polar_inertia_kg_m2 * ds["spin_speed"].values ** 2
-         + 0.5 * cfg.auxiliary_bearing.ring_inertia_kg_m2 * ds["inner_ring_speed"].values ** 2)
+    e = (0.5 * m * var["vz"].values ** 2 + m * g * var["z"].values
+         + 0.5 * r.polar_inertia_kg_m2 * var["spin_speed"].values ** 2
+         + 0.5 * cfg.auxiliary_bearing.ring_inertia_kg_m2 * var["inner_ring_speed"].values ** 2)
     if cfg.model == "B":
         from ..touchdown.pack import lower_bearing_values
 
-        e = e + (0.5 * m * (ds["vx0"].values ** 2 + ds["vy0"].values ** 2)
-                 + 0.5 * r.transverse_inertia_kg_m2 * (ds["tilt_rate_x"].values ** 2
-                                                       + ds["tilt_rate_y"].values ** 2))
+        e = e + (0.5 * m * (var["vx0"].values ** 2 + var["vy0"].values ** 2)
+                 + 0.5 * r.transverse_inertia_kg_m2 * (var["tilt_rate_x"].values ** 2
+                                                       + var["tilt_rate_y"].values ** 2))
         if "inner_ring_speed_lower" in ds:
             j_l = lower_bearing_values(cfg)["bearing"].ring_inertia_kg_m2
-            e = e + 0.5 * j_l * ds["inner_ring_speed_lower"].values ** 2
+            e = e + 0.5 * j_l * var["inner_ring_speed_lower"].values ** 2
         return e
     m_e = r.transverse_inertia_kg_m2 / r.bearing_distance_m ** 2
-    return e + 0.5 * m_e * (ds["vx"].values ** 2 + ds["vy"].values ** 2)
+    return e + 0.5 * m_e * (var["vx"].values ** 2 + var["vy"].values ** 2)
 
 
 def energy_balance(ds: xr.Dataset, cfg: Config,
                    e: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """(residual per sample, the energy turned over that it is measured against), in J; ``e``
     is the mechanical energy if the caller has it."""
+    var = ds.variables  # plain arrays: no DataArray per access
     e = mechanical_energy(ds, cfg) if e is None else e
-    dissipated = sum(ds[f"energy_{k}"].values for k in DISSIPATION_PATHS)
-    w_u = ds["work_unbalance"].values
-    residual = e + ds["work_contact_elastic"].values + dissipated - w_u - e[0]
+    dissipated = sum(var[f"energy_{k}"].values for k in DISSIPATION_PATHS)
+    w_u = var["work_unbalance"].values
+    residual = e + var["work_contact_elastic"].values + dissipated - w_u - e[0]
     scale = float(abs(e[0]) + np.max(np.abs(w_u)) + abs(dissipated[-1])) if e.size else 0.0
     return residual, scale
 
@@ -74,6 +76,7 @@ def energy_balance(ds: xr.Dataset, cfg: Config,
 def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
                      stats: dict[str, float]) -> list[str]:
     """The reasons this run is not a valid result (empty: every invariant holds)."""
+    var = ds.variables  # plain arrays: no DataArray per access
     reasons: list[str] = []
     n_rc = int(summary.get("n_radial_contacts", 0))
     t_rc = float(stats.get("contact_time_s", 0.0))
@@ -100,7 +103,7 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     residual, scale = energy_balance(ds, cfg, mech)
     tol = ENERGY_BALANCE_TOLERANCE * max(scale, 1e-300)
     for k in DISSIPATION_PATHS:
-        d = ds[f"energy_{k}"].values
+        d = var[f"energy_{k}"].values
         if d.min() < -tol:
             i = int(np.argmin(d))
             reasons.append(f"negative dissipated energy: energy_{k} = {d[i]:.6g} J at "
@@ -111,12 +114,12 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
                        f"{float(ds['time'].values[worst]):.6g} s exceeds {tol:.3g} J "
                        f"({ENERGY_BALANCE_TOLERANCE:g} of {scale:.6g} J turned over)")
     jp = cfg.rotor.polar_inertia_kg_m2
-    spin = ds["spin_speed"].values
+    spin = var["spin_speed"].values
     gain = 0.5 * jp * (spin ** 2 - spin[0] ** 2)
     other0 = mech[0] - 0.5 * jp * spin[0] ** 2
     m, g = cfg.rotor.mass_kg, cfg.gravity_m_s2
-    available = (other0 + np.maximum.accumulate(ds["work_unbalance"].values)
-                 + m * g * (ds["z"].values[0] - np.minimum.accumulate(ds["z"].values)) + tol)
+    available = (other0 + np.maximum.accumulate(var["work_unbalance"].values)
+                 + m * g * (var["z"].values[0] - np.minimum.accumulate(var["z"].values)) + tol)
     over = np.nonzero(gain > available)[0]
     if over.size:
         i = int(over[0])

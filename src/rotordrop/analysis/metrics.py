@@ -30,9 +30,10 @@ def verdict_window(cfg: Config, t_end: float) -> tuple[float, float]:
 def whirl_verdicts(ds: xr.Dataset, cfg: Config, t_end: float, had_contact: bool,
                    suffix: str = "") -> tuple[WhirlVerdict, WhirlVerdict]:
     """(verdict at the check window, verdict over the end window) for the AB named by ``suffix``."""
-    t = ds["time"].values
-    args = (t, ds["whirl_angle" + suffix].values, ds["inner_ring_speed" + suffix].values,
-            ds["spin_speed"].values)
+    var = ds.variables  # plain arrays: no DataArray per access
+    t = var["time"].values
+    args = (t, var["whirl_angle" + suffix].values, var["inner_ring_speed" + suffix].values,
+            var["spin_speed"].values)
     kw = {"filter_s": filter_length_s(cfg), "had_contact": had_contact,
           "ring_stopped_speed_rad_s": cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s}
     t0, t1 = verdict_window(cfg, t_end)
@@ -85,10 +86,11 @@ def first_time_above(t: np.ndarray, peak: np.ndarray, threshold: float) -> float
 def touchdown_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float]) -> dict[str, Any]:
     """Metrics that other parts rely on (keys documented in the analysis issue), flat and
     JSON-ready; NaN where a metric does not exist for this run."""
+    var = ds.variables  # plain arrays: no DataArray per access
     a = cfg.analysis
-    t = ds["time"].values
+    t = var["time"].values
     t_end = float(stats.get("t_reached_s", t[-1] if t.size else 0.0))
-    w = filtered_whirl_speed(t, ds["whirl_angle"].values, filter_length_s(cfg))
+    w = filtered_whirl_speed(t, var["whirl_angle"].values, filter_length_s(cfg))
     had_contact = bool(np.isfinite(stats.get("first_radial_contact_s", NAN)))
     verdict, final = whirl_verdicts(ds, cfg, t_end, had_contact)
     end = t >= t[-1] - a.final_window_s - 1e-12
@@ -111,13 +113,13 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float]) -> d
     all_mean, all_min, all_max = stats3(after)
     st_mean, st_min, st_max = stats3(steady)
     windows = [list(map(float, win)) for win in a.force_windows_s]
-    fn_win = windowed_maxima(t, ds["normal_force_peak"].values, windows, t_end)
-    ff_win = windowed_maxima(t, ds["tangential_friction_peak"].values, windows, t_end)
-    fz_win = windowed_maxima(t, ds["axial_force_peak"].values, windows, t_end)
+    fn_win = windowed_maxima(t, var["normal_force_peak"].values, windows, t_end)
+    ff_win = windowed_maxima(t, var["tangential_friction_peak"].values, windows, t_end)
+    fz_win = windowed_maxima(t, var["axial_force_peak"].values, windows, t_end)
     C = float(cfg.auxiliary_bearing.rated_dynamic_load_N)
     C0 = float(cfg.auxiliary_bearing.rated_static_load_N)
     fn_max = float(max(stats.get("max_normal_force_N", 0.0),
-                       ds["normal_force_peak"].values.max(initial=0.0)))
+                       var["normal_force_peak"].values.max(initial=0.0)))
     n_ax = int(stats.get("n_axial_contacts", 0))
     bearing = cfg.auxiliary_bearing.bearing()
     q_valid = getattr(bearing, "row", bearing).validity_ball_load_N
@@ -150,27 +152,27 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float]) -> d
         "max_normal_force_over_C_by_window": [f / C for f in fn_win],
         "exceeds_rated_dynamic_load": bool(fn_max > C),
         "exceeds_rated_static_load": bool(fn_max > C0),
-        "max_ball_load_N": float(ds["max_ball_load_peak"].values.max(initial=0.0)),
+        "max_ball_load_N": float(var["max_ball_load_peak"].values.max(initial=0.0)),
         "validity_ball_load_N": float(q_valid),
-        "max_radial_deflection_m": float(ds["radial_deflection_peak"].values.max(initial=0.0)),
-        "final_radial_deflection_m": float(ds["radial_deflection_peak"].values[end].max(initial=0.0)),
-        "max_axial_deflection_m": float(ds["axial_deflection_peak"].values.max(initial=0.0)),
+        "max_radial_deflection_m": float(var["radial_deflection_peak"].values.max(initial=0.0)),
+        "final_radial_deflection_m": float(var["radial_deflection_peak"].values[end].max(initial=0.0)),
+        "max_axial_deflection_m": float(var["axial_deflection_peak"].values.max(initial=0.0)),
         "n_axial_bounces": max(n_ax - 1, 0),
-        "n_axial_contacts_by_window": contact_onsets_by_window(t, ds["axial_contact"].values, windows,
+        "n_axial_contacts_by_window": contact_onsets_by_window(t, var["axial_contact"].values, windows,
                                                                 t_end),
-        "n_radial_contacts_by_window": contact_onsets_by_window(t, ds["radial_contact"].values,
+        "n_radial_contacts_by_window": contact_onsets_by_window(t, var["radial_contact"].values,
                                                                  windows, t_end),
         "n_radial_contacts_early": contact_onsets_by_window(
-            t, ds["radial_contact"].values, [[0.0, a.early_window_s]], t_end)[0],
-        "max_normal_force_early_N": windowed_maxima(t, ds["normal_force_peak"].values,
+            t, var["radial_contact"].values, [[0.0, a.early_window_s]], t_end)[0],
+        "max_normal_force_early_N": windowed_maxima(t, var["normal_force_peak"].values,
                                                     [[0.0, a.early_window_s]], t_end)[0],
-        "first_time_above_force_threshold_s": first_time_above(t, ds["normal_force_peak"].values,
+        "first_time_above_force_threshold_s": first_time_above(t, var["normal_force_peak"].values,
                                                                a.force_threshold_N),
-        "steady_axial_position_m": float(np.mean(ds["z"].values[end])),
+        "steady_axial_position_m": float(np.mean(var["z"].values[end])),
     }
     for path in ("cylinder_friction", "axial_friction", "face_friction", "ring_friction", "damping"):
-        out[f"energy_{path}_J"] = float(ds[f"energy_{path}"].values[-1])
-    out["unbalance_work_J"] = float(ds["work_unbalance"].values[-1])
+        out[f"energy_{path}_J"] = float(var[f"energy_{path}"].values[-1])
+    out["unbalance_work_J"] = float(var["work_unbalance"].values[-1])
     if "whirl_angle_lower" in ds:
         out.update(lower_bearing_metrics(ds, cfg, stats, windows, t_end))
         # The machine's verdict is the worse of its two ABs (the stop rule reads both).
@@ -189,19 +191,20 @@ WHIRL_SEVERITY = ("backward", "dry_whip", "backward_rub", "irregular", "forward"
 def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float],
                           windows: list[list[float]], t_end: float) -> dict[str, Any]:
     """Model B's lower AB: the same judgement as the upper one, keys prefixed ``lower_``."""
+    var = ds.variables  # plain arrays: no DataArray per access
     from ..touchdown.pack import lower_bearing_values
 
     a = cfg.analysis
-    t = ds["time"].values
-    w = filtered_whirl_speed(t, ds["whirl_angle_lower"].values, filter_length_s(cfg))
+    t = var["time"].values
+    w = filtered_whirl_speed(t, var["whirl_angle_lower"].values, filter_length_s(cfg))
     had = bool(np.isfinite(stats.get("first_radial_contact_lower_s", NAN)))
     verdict, final = whirl_verdicts(ds, cfg, t_end, had, "_lower")
     end = t >= t[-1] - a.final_window_s - 1e-12
     ab = lower_bearing_values(cfg)["bearing"]
     C = float(ab.rated_dynamic_load_N)
     C0 = float(ab.rated_static_load_N)
-    fn = windowed_maxima(t, ds["normal_force_lower_peak"].values, windows, t_end)
-    fn_max = float(ds["normal_force_lower_peak"].values.max(initial=0.0))
+    fn = windowed_maxima(t, var["normal_force_lower_peak"].values, windows, t_end)
+    fn_max = float(var["normal_force_lower_peak"].values.max(initial=0.0))
     return {
         "lower_whirl_direction": verdict.direction,
         "lower_whirl_kind": verdict.kind,
@@ -213,15 +216,15 @@ def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float],
         "lower_max_normal_force_N": fn_max,
         "lower_max_normal_force_by_window_N": fn,
         "lower_max_tangential_force_by_window_N": windowed_maxima(
-            t, ds["tangential_friction_lower_peak"].values, windows, t_end),
+            t, var["tangential_friction_lower_peak"].values, windows, t_end),
         "lower_rated_dynamic_load_N": C,
         "lower_rated_static_load_N": C0,
         "lower_max_normal_force_over_C": fn_max / C,
         "lower_exceeds_rated_dynamic_load": bool(fn_max > C),
         "lower_exceeds_rated_static_load": bool(fn_max > C0),
-        "lower_max_radial_deflection_m": float(ds["radial_deflection_lower_peak"].values.max(initial=0.0)),
-        "lower_max_ball_load_N": float(ds["max_ball_load_lower_peak"].values.max(initial=0.0)),
-        "lower_final_inner_ring_speed_rad_s": float(ds["inner_ring_speed_lower"].values[-1]),
+        "lower_max_radial_deflection_m": float(var["radial_deflection_lower_peak"].values.max(initial=0.0)),
+        "lower_max_ball_load_N": float(var["max_ball_load_lower_peak"].values.max(initial=0.0)),
+        "lower_final_inner_ring_speed_rad_s": float(var["inner_ring_speed_lower"].values[-1]),
     }
 
 

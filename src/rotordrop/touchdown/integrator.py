@@ -124,6 +124,8 @@ GRAZING_MARGIN = 1e-3
 PEAK_EXCESS = 1e-6
 # The grazing search (Brent) stops at this θ-tolerance.
 GRAZING_XTOL = 1e-3
+# Parabola-vertex evaluations per channel at most (each one a point every channel then shares).
+PEAK_REFINE = 2
 GOLDEN = 0.3819660112501051
 # Slots of the previous-step memory ``pk_s`` (its dense output lives in pk_y, pk_K, pk_mode).
 PK_T0, PK_H, PK_THETA, PK_HAVE = 0, 1, 2, 3
@@ -224,14 +226,16 @@ def _write_outputs(
 def _locate(
     ev: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
     g_lo: float, g_hi: float, b_hi: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray,
-    gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
-) -> float:
-    """θ ∈ (0, b_hi] just past the first zero of event ``ev`` (Illinois regula falsi)."""
+    gs: np.ndarray, work: np.ndarray, stats: np.ndarray, v_b: np.ndarray,
+) -> tuple[float, bool]:
+    """θ ∈ (0, b_hi] just past the first zero of event ``ev`` (Illinois regula falsi), and
+    whether ``v_b`` holds the peak channels there (False: the search never moved b_hi)."""
     a = 0.0
     b = b_hi
     fa = g_lo
     fb = g_hi
     side = 0
+    moved = False
     tol = EVENT_XTOL * max(1.0, abs(t)) / max(h, 1e-300)
     for _ in range(100):
         if b - a <= tol:
@@ -253,10 +257,13 @@ def _locate(
         else:
             b = c
             fb = fc
+            moved = True
+            for j in range(N_PEAK):
+                v_b[j] = abs(os[PEAK_OBS[j]])
             if side == 1:
                 fa *= 0.5
             side = 1
-    return b
+    return b, moved
 
 
 @njit(cache=True, error_model="numpy")
@@ -351,16 +358,16 @@ def _deepest_point(
 def _grazing(
     k: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
     g0: float, g1: float, d0: float, d1: float, margin: float, ys: np.ndarray, dys: np.ndarray,
-    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
-) -> float:
+    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray, v_b: np.ndarray,
+) -> tuple[float, bool]:
     """θ of a contact change of event ``k`` inside a step whose ends are both on the positive
-    side (a graze), or 2.0 if there is none.
+    side (a graze), or 2.0 if there is none; with ``_locate``'s flag for ``v_b``.
 
     The cubic Hermite g(θ) from the end values and rates says where the minimum is; only when it
     comes within ``margin`` of zero is the true contact function searched on the dense output.
     """
     if not (d0 < 0.0 and d1 > 0.0):
-        return 2.0
+        return 2.0, False
     # Hermite basis on [0, 1] with slopes h·ġ; the derivative is a quadratic in θ.
     m0 = h * d0
     m1 = h * d1
@@ -382,11 +389,12 @@ def _grazing(
     g_est = ((2.0 * t3 - 3.0 * t2 + 1.0) * g0 + (t3 - 2.0 * t2 + th) * m0
              + (-2.0 * t3 + 3.0 * t2) * g1 + (t3 - t2) * m1)
     if g_est > margin:
-        return 2.0
+        return 2.0, False
     th_min, g_min = _deepest_point(k, t, h, y, K, mode, p, th, ys, dys, os, gs, work, stats)
     if g_min > 0.0:
-        return 2.0
-    return _locate(k, t, h, y, K, mode, p, g0, g_min, th_min, ys, dys, os, gs, work, stats)
+        return 2.0, False
+    return _locate(k, t, h, y, K, mode, p, g0, g_min, th_min, ys, dys, os, gs, work, stats,
+                   v_b)
 
 
 @njit(cache=True, error_model="numpy")
@@ -472,26 +480,6 @@ def _vertex(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) ->
     return t_v, v1 + (t_v - t1) * (d1 + curv * (t_v - t0))
 
 
-@njit(cache=True, error_model="numpy")
-def _sample_step(
-    side: int, ta: float, ha: float, tha: float, pk_y: np.ndarray, pk_K: np.ndarray,
-    pk_mode: np.ndarray, tb: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray,
-    mode: np.ndarray, p: np.ndarray, tq: np.ndarray, vq: np.ndarray, ys: np.ndarray,
-    dys: np.ndarray, os: np.ndarray, work: np.ndarray, stats: np.ndarray,
-) -> None:
-    """Every peak channel at the three quarter points of the previous (side 0) or this step."""
-    for i in range(1, 4):
-        if side == 0:
-            dense_state(pk_y, pk_K, ha, 0.25 * i * tha, ys)
-            evaluate(tq[i], ys, pk_mode, p, dys, os, work)
-        else:
-            dense_state(y, K, h, 0.25 * i * theta_end, ys)
-            evaluate(tq[5 + i], ys, mode, p, dys, os, work)
-        for jj in range(N_PEAK):
-            vq[5 * side + i, jj] = abs(os[PEAK_OBS[jj]])
-    stats[ST_RHS] += 3.0
-
-
 @njit(cache=True, error_model="numpy", inline="always")
 def _rises_then_falls(j: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
     """Channel j rose over the previous step and falls over this one: a maximum in between."""
@@ -512,6 +500,20 @@ def _peak_candidate(v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) ->
 
 
 @njit(cache=True, error_model="numpy")
+def _worth_locating(j: int, t: float, h: float, theta_end: float, v_start: np.ndarray,
+                    v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+    """Channel j peaks at the junction and the parabola through the three step points promises
+    more than ``PEAK_EXCESS`` over the largest of them."""
+    if not _rises_then_falls(j, v_start, v_end, pk_s):
+        return False
+    vb = max(pk_s[PK_VS + N_PEAK + j], v_start[j])
+    if vb <= 0.0:
+        return False
+    _, v_v = _vertex(pk_s[PK_T0], pk_s[PK_VS + j], t, vb, t + theta_end * h, v_end[j])
+    return v_v - vb > PEAK_EXCESS * vb
+
+
+@njit(cache=True, error_model="numpy")
 def _locate_peaks(
     t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
     p: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
@@ -522,88 +524,74 @@ def _locate_peaks(
     """Locate the local maxima of the peak channels at the junction of the previous and this step.
 
     A channel that rose over the previous step and falls over this one peaks inside the two
-    steps. When the parabola through the three step points promises more than ``PEAK_EXCESS``
-    over the largest of them, the dense output is sampled at quarter steps (one set of
-    evaluations for every channel), and each channel's maximum is taken as the largest of those
-    samples and of one evaluation at the vertex of the parabola through its largest sample and
-    its neighbours. Every value recorded is one the model takes, so a peak is never overstated.
-    (A step that spans more than a quarter of the channel's pulse is already cut down by the
-    step cap in contact, a tenth of the local contact period.)
+    steps. Its points are the step ends (the junction twice, in each step's own mode); while the
+    parabola through its largest point and that point's neighbours promises more than
+    ``PEAK_EXCESS``, the model is evaluated on the dense output at the vertex (at most
+    ``PEAK_REFINE`` times). Every point evaluated holds all channels and serves the channels
+    after it, so channels that peak together share their evaluations. Every value recorded is
+    one the model takes, so a peak is never overstated. (A step in contact spans at most a tenth
+    of the local contact period, the step cap, so three points and two vertex refinements
+    resolve a pulse to well below 10⁻⁴.)
     """
     if pk_s[PK_HAVE] == 0.0:
         return
     ta = pk_s[PK_T0]
     ha = pk_s[PK_H]
-    tha = pk_s[PK_THETA]
     tb = t
-    tc = t + theta_end * h
-    n_q = 0
-    have = (False, False)
+    # Points 0 … 3: previous step start, the junction in the previous step's mode, the junction
+    # in this step's mode, this step's end; evaluated vertices follow.
+    tq[0] = ta
+    tq[1] = tb
+    tq[2] = tb
+    tq[3] = t + theta_end * h
+    for jj in range(N_PEAK):
+        vq[0, jj] = pk_s[PK_VS + jj]
+        vq[1, jj] = pk_s[PK_VS + N_PEAK + jj]
+        vq[2, jj] = v_start[jj]
+        vq[3, jj] = v_end[jj]
+    n_pts = 4
+    located = False
     for j in range(N_PEAK):
-        if not _rises_then_falls(j, v_start, v_end, pk_s):
+        if not _worth_locating(j, t, h, theta_end, v_start, v_end, pk_s):
             continue
-        va = pk_s[PK_VS + j]
-        vc = v_end[j]
-        vb = max(pk_s[PK_VS + N_PEAK + j], v_start[j])
-        if vb <= 0.0:
-            continue
-        t_v, v_v = _vertex(ta, va, tb, vb, tc, vc)
-        if v_v - vb <= PEAK_EXCESS * vb:
-            continue
-        if n_q == 0:
-            for i in range(5):
-                tq[i] = ta + 0.25 * i * tha * ha
-                tq[5 + i] = tb + 0.25 * i * theta_end * h
-            for jj in range(N_PEAK):
-                vq[0, jj] = pk_s[PK_VS + jj]
-                vq[4, jj] = pk_s[PK_VS + N_PEAK + jj]
-                vq[5, jj] = v_start[jj]
-                vq[9, jj] = v_end[jj]
-        n_q += 1
-        # Ten points over the two steps: each step's ends (the junction twice, each in its own
-        # step's mode) and three interior points, sampled once for every channel and only on the
-        # side the maximum can be on.
-        side = 0 if t_v < tb else 1
-        for _ in range(2):
-            if not have[side]:
-                have = (True, have[1]) if side == 0 else (have[0], True)
-                _sample_step(side, ta, ha, tha, pk_y, pk_K, pk_mode, tb, h, theta_end, y, K, mode,
-                             p, tq, vq, ys, dys, os, work, stats)
-            i_best = -1
-            for i in range(10):
-                if have[i // 5] or i % 5 == 0 or i % 5 == 4:
-                    if i_best < 0 or vq[i, j] > vq[i_best, j]:
-                        i_best = i
-            if (i_best == 4 or i_best == 5) and not have[1 - side]:
-                side = 1 - side  # the maximum sits on the junction: look across it too
-                continue
-            break
+        located = True
+        i_best = 0
+        for i in range(n_pts):
+            if vq[i, j] > vq[i_best, j]:
+                i_best = i
         best_v = vq[i_best, j]
         best_t = tq[i_best]
-        lo = i_best - 1
-        hi = i_best + 1
-        if i_best == 4:
-            hi = 6
-        elif i_best == 5:
-            lo = 3
-        ok = 0 <= lo and hi <= 9 and (have[lo // 5] or lo % 5 in (0, 4)) and (
-            have[hi // 5] or hi % 5 in (0, 4))
-        if ok:
-            t_v, v_v = _vertex(tq[lo], vq[lo, j], tq[i_best], vq[i_best, j], tq[hi], vq[hi, j])
-            if v_v - best_v > PEAK_EXCESS * best_v:
-                if t_v < tb or (t_v == tb and i_best <= 4):
-                    dense_state(pk_y, pk_K, ha, (t_v - ta) / ha, ys)
-                    evaluate(t_v, ys, pk_mode, p, dys, os, work)
-                else:
-                    dense_state(y, K, h, (t_v - tb) / h, ys)
-                    evaluate(t_v, ys, mode, p, dys, os, work)
-                stats[ST_RHS] += 1.0
-                v = abs(os[PEAK_OBS[j]])
-                if v > best_v:
-                    best_v = v
-                    best_t = t_v
+        for _ in range(PEAK_REFINE):
+            lo = -1
+            hi = -1
+            for i in range(n_pts):
+                if tq[i] < best_t and (lo < 0 or tq[i] > tq[lo]):
+                    lo = i
+                if tq[i] > best_t and (hi < 0 or tq[i] < tq[hi]):
+                    hi = i
+            if lo < 0 or hi < 0 or n_pts >= tq.size:
+                break
+            t_v, v_v = _vertex(tq[lo], vq[lo, j], best_t, best_v, tq[hi], vq[hi, j])
+            if v_v - best_v <= PEAK_EXCESS * best_v:
+                break
+            if t_v < tb or (t_v == tb and i_best == 1):
+                dense_state(pk_y, pk_K, ha, (t_v - ta) / ha, ys)
+                evaluate(t_v, ys, pk_mode, p, dys, os, work)
+            else:
+                dense_state(y, K, h, (t_v - tb) / h, ys)
+                evaluate(t_v, ys, mode, p, dys, os, work)
+            stats[ST_RHS] += 1.0
+            tq[n_pts] = t_v
+            for jj in range(N_PEAK):
+                vq[n_pts, jj] = abs(os[PEAK_OBS[jj]])
+            n_pts += 1
+            if vq[n_pts - 1, j] <= best_v:
+                break
+            i_best = n_pts - 1
+            best_v = vq[i_best, j]
+            best_t = t_v
         _record_peak(j, best_t, best_v, out_peak, peak, ptr, dt_out, stats)
-    if n_q > 0:
+    if located:
         stats[ST_PEAKS] += 1.0
 
 
@@ -659,8 +647,9 @@ def integrate(
     scale = np.empty(N_EVENT)
     v_start = np.empty(N_PEAK)
     v_end = np.empty(N_PEAK)
-    tq = np.empty(10)
-    vq = np.empty((10, N_PEAK))
+    v_loc = np.empty(N_PEAK)
+    tq = np.empty(4 + PEAK_REFINE * N_PEAK)
+    vq = np.empty((4 + PEAK_REFINE * N_PEAK, N_PEAK))
     work = np.zeros(N_WORK)
     contact_event_scales(p, scale)
     rtol = sv[SV_RTOL]
@@ -717,24 +706,37 @@ def integrate(
         contact_event_rates(ynew, mode, p, gd_new)
         first = -1
         theta_first = 2.0
+        have_end = False
         for k in range(N_EVENT):
             crossed = g_cur[k] > 0.0 and g_new[k] <= 0.0
             if not crossed and scale[k] > 0.0 and g_cur[k] == 0.0 and g_new[k] < 0.0:
                 crossed = True
             if crossed:
-                th = _locate(k, t, h, y, K, mode, p, g_cur[k], g_new[k], 1.0, ys, dys, os, gs,
-                             work, stats)
+                th, moved = _locate(k, t, h, y, K, mode, p, g_cur[k], g_new[k], 1.0, ys, dys, os,
+                                    gs, work, stats, v_loc)
                 if th < theta_first:
                     theta_first = th
                     first = k
+                    # The peak channels at the event in the step's own mode: from the search,
+                    # or the step end's if the search never left it.
+                    if moved:
+                        v_end[:] = v_loc
+                    else:
+                        for j in range(N_PEAK):
+                            v_end[j] = abs(o_new[PEAK_OBS[j]])
+                    have_end = True
             elif (scale[k] > 0.0 and g_cur[k] > 0.0 and g_new[k] > 0.0 and gd_cur[k] < 0.0
                   and gd_new[k] > 0.0):
-                th = _grazing(k, t, h, y, K, mode, p, g_cur[k], g_new[k], gd_cur[k], gd_new[k],
-                              GRAZING_MARGIN * scale[k], ys, dys, os, gs, work, stats)
+                th, moved = _grazing(k, t, h, y, K, mode, p, g_cur[k], g_new[k], gd_cur[k],
+                                     gd_new[k], GRAZING_MARGIN * scale[k], ys, dys, os, gs, work,
+                                     stats, v_loc)
                 if th < theta_first:
                     theta_first = th
                     first = k
                     stats[ST_GRAZING] += 1.0
+                    have_end = moved
+                    if moved:
+                        v_end[:] = v_loc
         stats[ST_ACC] += 1.0
         for j in range(N_PEAK):
             v_start[j] = abs(o_cur[PEAK_OBS[j]])
@@ -746,10 +748,11 @@ def integrate(
                            ptr, dt_out, ys, dys, os, work, stats, False)
             # The channels at the event in the step's own mode end this step's peak record.
             dense_state(y, K, h, theta_first, ys)
-            evaluate(t_ev, ys, mode, p, dys, os, work)
-            stats[ST_RHS] += 1.0
-            for j in range(N_PEAK):
-                v_end[j] = abs(os[PEAK_OBS[j]])
+            if not have_end:
+                evaluate(t_ev, ys, mode, p, dys, os, work)
+                stats[ST_RHS] += 1.0
+                for j in range(N_PEAK):
+                    v_end[j] = abs(os[PEAK_OBS[j]])
             if _peak_candidate(v_start, v_end, pk_s):
                 _locate_peaks(t, h, theta_first, y, K, mode, p, v_start, v_end, pk_y, pk_K,
                               pk_mode, pk_s, out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats,
