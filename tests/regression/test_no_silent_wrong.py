@@ -84,6 +84,17 @@ def test_a_slip_direction_chosen_wrong_at_a_release_is_turned():
     assert res.dataset["energy_face_friction"].values.min() >= 0.0
 
 
+@pytest.mark.slow
+def test_model_b_benchmark_case_keeps_its_contact_flags(preset):
+    """The benchmark's model B on sun2021 (one AB), 20 s: the landed code lost the radial flag at
+    0.223 s and ran 19.8 s of frictionless contact with no event (which made it look fast)."""
+    cfg = preset.with_overrides({"model": "B", CTF: 0.1})
+    res = rd.simulate(cfg)
+    assert total_violations(contact_state_violations(res.dataset, cfg)) == 0
+    assert res.is_valid, res.summary["invalid_reasons"]
+    assert res.summary["n_radial_contacts"] > 100  # it keeps bouncing (it went quiet at 0.22 s)
+
+
 def test_peaks_do_not_depend_on_output_rate_or_run_length(preset):
     """The first-window maximum is located on the dense output: output rates 1/10/100 kHz and
     t_end 0.2/1 s move it by ≤ 0.05 % (it moved by up to 0.9 % when sampled)."""

@@ -235,6 +235,7 @@ def settle_modes(
     if p[P_MODEL] == MODEL_B:
         settle_modes_b(t, y, mode, p, dy, o, work)
         return
+    settled_other = False
     for _ in range(8):
         evaluate(t, y, mode, p, dy, o, work)
         changed = False
@@ -245,6 +246,7 @@ def settle_modes(
                 mode[k] = _sign(v)
                 changed = True
         if changed:
+            settled_other = True
             continue
         checks = ((MD_CYL, O_G_CYL, O_FF, mode[MD_RC] == 1 and o[O_FN] > 0.0),
                   (MD_FACE, O_G_FACE, O_TE, mode[MD_AC] == 1 and o[O_FZ] > 0.0),
@@ -257,9 +259,13 @@ def settle_modes(
                 changed = True
                 break
         if changed:
+            settled_other = True
             continue
         # An interface slipping at (nearly) zero speed has only the forces to say which way it
-        # goes; with the others now settled, ask again (stick if its bound holds).
+        # goes; once a coupled interface has changed in this settling, ask it again (stick if
+        # its bound holds). Without such a change its direction stands (no chatter).
+        if not settled_other:
+            return
         for i in range(4):  # checks and vel list the interfaces in the same order
             k, _, _, active = checks[i]
             v = vel[i][1]

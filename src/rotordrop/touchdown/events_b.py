@@ -230,6 +230,7 @@ def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy:
                    o: np.ndarray, work: np.ndarray) -> None:
     """Release stuck interfaces whose bound is violated; turn slip directions that oppose
     the actual slip velocity (model A's settle_modes, per AB)."""
+    settled_other = False
     for _ in range(12):
         evaluate_b(t, y, mode, p, dy, o, work)
         changed = False
@@ -239,6 +240,7 @@ def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy:
                 mode[slot] = _sign(vel)
                 changed = True
         if changed:
+            settled_other = True
             continue
         for i in range(N_IFACE):
             slot, margin, force, _, act = _iface(i, y, mode, p, o)
@@ -248,9 +250,12 @@ def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy:
                 changed = True
                 break
         if changed:
+            settled_other = True
             continue
-        # Zero-speed slips take their direction from the forces: ask again with the others
-        # settled (model A's settle_modes).
+        # Zero-speed slips take their direction from the forces: ask again once a coupled
+        # interface has changed in this settling (model A's settle_modes).
+        if not settled_other:
+            return
         for i in range(N_IFACE):
             slot, _, _, vel, act = _iface(i, y, mode, p, o)
             if act and mode[slot] != 0 and abs(vel) < ZERO_SLIP:
