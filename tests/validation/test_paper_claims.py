@@ -2,11 +2,10 @@
 
 ``make validate`` first runs ``python -m rotordrop.validation -o validation-output``, which
 prints the claim table; this module then evaluates the same study from that folder (the
-sweep engine resumes, so nothing is computed twice) and asserts every claim. Claim 4b (the
-steady forward force of about 1 kN) is known not to hold for any plausible parameter set of
-model A, and claim 4a misses its edge by 0.002 since the peaks are located and the whirl is
-judged by the paper's criterion (docs/validation.md); both are strict expected failures, so
-that the day one starts to hold the suite says so.
+sweep engine resumes, so nothing is computed twice) and asserts every claim. Only
+claim 4b (the steady forward force of about 1 kN) is known not to hold for any plausible
+parameter set of model A (docs/validation.md); it is a strict expected failure, so that the
+day it starts to hold the suite says so.
 """
 
 import pytest
@@ -25,17 +24,10 @@ def claims():
     return {c.number: c for c in evaluate_claims(grid, mc)}
 
 
-@pytest.mark.parametrize("number", ["1", "2", "3", "5", "6"])
+@pytest.mark.parametrize("number", ["1", "2", "3", "4a", "5", "6"])
 def test_claim_holds(claims, number):
     c = claims[number]
     assert c.passed, f"claim {number}: {c.measured}"
-
-
-@pytest.mark.xfail(strict=True, reason="with located peaks and the paper's whirl criterion the "
-                   "single-drop sweep first crosses C at c_Tf = 0.377, past the criterion's 0.375 "
-                   "(docs/validation.md); not recalibrated")
-def test_claim_4a_first_window_maximum_crosses_C_near_0_325(claims):
-    assert claims["4a"].passed, claims["4a"].measured
 
 
 @pytest.mark.xfail(strict=True, reason="model A: the steady forward force is (J_d − J_p)/l² Ω² c + "
