@@ -26,11 +26,23 @@ class ConfigError(ValueError):
     def __init__(self, problems: list[tuple[str, Any, str]]) -> None:
         self.problems = problems
         lines = []
-        for key, value, what in problems:
-            shown = "" if value is _MISSING else f" = {value!r}"
-            lines.append(f"{key}{shown}: {what}")
+        for key, value, what in problems[:MAX_SHOWN_PROBLEMS]:
+            shown = "" if value is _MISSING else f" = {_short(repr(value))}"
+            lines.append(f"{_short(key, 120)}{shown}: {what}")
+        if len(problems) > MAX_SHOWN_PROBLEMS:
+            lines.append(f"… and {len(problems) - MAX_SHOWN_PROBLEMS} more problems "
+                         f"({len(problems)} in all)")
         super().__init__("; ".join(lines) if len(lines) == 1 else
                          "invalid case:\n  " + "\n  ".join(lines))
+
+
+# A message names the first problems and counts the rest: a case with a million bad keys must
+# not print a million lines.
+MAX_SHOWN_PROBLEMS = 20
+
+
+def _short(text: str, limit: int = 200) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
@@ -103,9 +115,31 @@ def read_case_file(path: str | Path) -> dict[str, Any]:
         raise ConfigError([(str(p), _MISSING, f"cannot read the case file ({exc.__class__.__name__}: "
                             f"{getattr(exc, 'strerror', None) or exc})")]) from None
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([(str(p), _MISSING, f"not valid TOML ({exc})")]) from None
+    except RecursionError:
+        raise ConfigError([(str(p), _MISSING, "nested too deeply to be a case file (arrays or "
+                            f"tables more than {MAX_DEPTH} levels deep)")]) from None
+    if _depth(data) > MAX_DEPTH:
+        raise ConfigError([(str(p), _MISSING, f"nested too deeply to be a case file (more than "
+                            f"{MAX_DEPTH} levels of tables or arrays; a case has at most 4)")])
+    return data
+
+
+# A case nests at most four levels (auxiliary_bearing.row.key, force windows); anything much
+# deeper is not a case, and refusing it early keeps every later walk of the tree bounded.
+MAX_DEPTH = 16
+
+
+def _depth(value: Any, level: int = 0) -> int:
+    if level > MAX_DEPTH:
+        return level
+    if isinstance(value, dict):
+        return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
+    if isinstance(value, list):
+        return max((_depth(v, level + 1) for v in value), default=level + 1)
+    return level
 
 
 def _deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
@@ -171,9 +205,9 @@ def build_config(
         cfg = Config.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(problems_from_validation(exc)) from None
-    from .touchdown.pack import initial_contact_problems
+    from .touchdown.pack import initial_contact_problems, output_plan_problems
 
-    if problems := initial_contact_problems(cfg):
+    if problems := initial_contact_problems(cfg) + output_plan_problems(cfg):
         raise ConfigError(problems)
     return cfg
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from .bearing import BallBearing, BearingPair
 
@@ -19,6 +19,19 @@ SCHEMA_VERSION = 1
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans_as_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        """pydantic would take true as 1 for a number, and 1 or "yes" for a boolean; here a
+        boolean is only ever a boolean (true/false) and a number never one."""
+        ann = cls.model_fields[info.field_name].annotation
+        takes_bool = ann is bool or bool in getattr(ann, "__args__", ())
+        if isinstance(value, bool) and not takes_bool:
+            raise ValueError(f"must be a number, not the boolean {str(value).lower()}")
+        if takes_bool and value is not None and not isinstance(value, bool):
+            raise ValueError("must be true or false")
+        return value
 
 
 class RotorConfig(_Section):

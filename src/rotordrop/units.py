@@ -8,6 +8,7 @@ field name's suffix says which SI unit the value must convert to, and pint check
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -42,7 +43,52 @@ class UnitError(ValueError):
 def registry():
     import pint
 
-    return pint.UnitRegistry()
+    ureg = pint.UnitRegistry()
+    # The engineering spellings of a revolution ("r/min" is the ISO 80000 form, "rev/min" the
+    # catalogue one); pint knows "rpm", "turn" and "revolution" already.
+    ureg.define("rev = turn")
+    ureg.define("r = turn")
+    return ureg
+
+
+# The grammar a quantity string may use: a number, then unit names joined by "*", "/" or
+# spaces, each with an optional small integer power ("**2", "^-1"); "1/s" as a unit. Anything
+# else (expressions, calls, nesting) is refused before pint sees it, so parsing is bounded.
+_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?"
+_NAME = r"(?:[A-Za-zµμ°Ω_][A-Za-z0-9µμ°Ω_]*(?:\s*(?:\*\*|\^)\s*-?[1-4])?|1)"
+_QUANTITY = re.compile(rf"\s*{_NUMBER}?\s*(?:{_NAME}(?:\s*[*/]\s*{_NAME}|\s+{_NAME})*)?\s*")
+MAX_QUANTITY_CHARS = 80
+
+
+def _parse_quantity(key: str, value: str, target: str, what: str):
+    import pint
+
+    ureg = registry()
+    if len(value) > MAX_QUANTITY_CHARS or not _QUANTITY.fullmatch(value):
+        raise UnitError(key, value if len(value) <= MAX_QUANTITY_CHARS else value[:40] + "…",
+                        f"not a quantity: give a number and a unit such as '1.5 {target}' "
+                        "(unit names joined by '*', '/' or spaces, small integer powers)")
+    try:
+        return ureg.Quantity(value.strip())
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError,
+            ZeroDivisionError) as exc:
+        raise UnitError(key, value, f"not a quantity ({exc}); give {what} such as "
+                        f"'1.5 {target}'") from None
+
+
+def _angular_rate_rad_s(q) -> float:
+    """An angular speed or frequency in rad/s, exact in both directions of 2π.
+
+    pint takes the radian as dimensionless, so "5000 Hz" would become 5000 rad/s. A unit that
+    names an angle (rad, deg, turn, rev, r, rpm) converts as an angle per time; a plain
+    frequency (Hz, 1/s, 1/min) counts cycles (revolutions), each 2π rad, as ISO 80000-3's
+    rotational frequency in s⁻¹ does.
+    """
+    ureg = registry()
+    angular = any("radian" in dict(ureg.Quantity(1, name).to_root_units().unit_items())
+                  for name, _ in q.unit_items())
+    per_s = float(q.to("1/s").magnitude)
+    return per_s if angular else 2.0 * math.pi * per_s
 
 
 def si_unit_of(key: str) -> tuple[str, str] | None:
@@ -69,18 +115,18 @@ def to_si(key: str, value: Any) -> Any:
     ureg = registry()
     import pint
 
-    try:
-        q = ureg.Quantity(value.strip())
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
-        raise UnitError(key, value, f"not a quantity ({exc}); give {what} such as "
-                        f"'1.5 {target}'") from None
+    q = _parse_quantity(key, value, target, what)
     if not isinstance(q, ureg.Quantity):
         raise UnitError(key, value, f"not a quantity; give {what} in {target}")
     if q.dimensionless and target != "rad":
         raise UnitError(key, value, f"has no unit; give {what} with its unit (e.g. "
                         f"'{q.magnitude} {target}') or a plain number in SI ({target})")
     try:
-        si = float(q.to(target).magnitude)
+        if target in ("rad/s", "Hz"):
+            rate = _angular_rate_rad_s(q)
+            si = rate if target == "rad/s" else rate / (2.0 * math.pi)
+        else:
+            si = float(q.to(target).magnitude)
     except pint.errors.DimensionalityError:
         raise UnitError(key, value, f"has dimension {q.dimensionality}, but {key.rsplit('.', 1)[-1]} "
                         f"is {what} ({ureg.Unit(target).dimensionality}, SI unit {target})") from None

@@ -6,6 +6,7 @@ or an internal error, 2 for invalid input (nothing is computed or written), 130 
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import NoReturn
 
 import typer
@@ -31,3 +32,35 @@ def _root(
 def fail(message: str, code: int = EXIT_INPUT) -> NoReturn:
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
+
+
+def check_outputs(outputs: list[tuple[Path | None, str]], inputs: list[Path | None] = ()) -> None:
+    """Refuse, before anything is computed, an output that would destroy something: one that is
+    an input of the same command, two outputs with the same path, an existing path that is not
+    a regular file (a folder, a symlink, a device, a FIFO), or a folder that cannot be written.
+    Outputs are then written through a temporary file beside them and renamed."""
+    import os
+
+    seen: dict[str, str] = {}
+    for path, option in outputs:
+        if path is None:
+            continue
+        shown = f"{option} = {str(path)!r}"
+        if path.is_symlink():
+            fail(f"{shown}: is a symbolic link; give the path of a regular file")
+        if path.exists() and not path.is_file():
+            fail(f"{shown}: exists and is not a regular file (a folder, device or FIFO); "
+                 "give a file name")
+        real = os.path.realpath(path)
+        for src in inputs:
+            if src is not None and os.path.exists(src) and os.path.realpath(src) == real:
+                fail(f"{shown}: is an input of this command; give another file name")
+        if real in seen:
+            fail(f"{shown}: the same file as {seen[real]}; give each output its own name")
+        seen[real] = option
+        parent = path.parent if str(path.parent) else Path(".")
+        probe = parent
+        while not probe.exists() and probe != probe.parent:
+            probe = probe.parent
+        if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+            fail(f"{shown}: its folder {str(parent)!r} cannot be written")

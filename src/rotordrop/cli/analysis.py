@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from ._app import app, fail
+from ._app import app, check_outputs, fail
 
 _FORMATS = (".png", ".pdf", ".svg")
 
@@ -46,6 +46,7 @@ def plot(
         fail(f"--output = {str(output)!r}: the suffix must be one of {', '.join(_FORMATS)}")
     if window is not None and not (0.0 <= window[0] < window[1]):
         fail(f"--window = {window}: need 0 <= T0 < T1")
+    check_outputs([(output, "--output")], [run])
     res = _load(run)
     ax = PLOT_KINDS[kind](res, window=window)
     fmt = output.suffix.lower().lstrip(".")
@@ -65,6 +66,7 @@ def report(
     from ..analysis.report import run_report_html
     from ..runfile import atomic_write
 
+    check_outputs([(output, "--output")], [source])
     if source.is_dir():
         from ..sweep.report import sweep_report_html
 

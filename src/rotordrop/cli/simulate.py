@@ -11,7 +11,7 @@ import typer
 
 from ..casefile import ConfigError, build_config, parse_set_option, read_case_file
 from ..units import si_unit_of
-from ._app import EXIT_INTERRUPTED, EXIT_NUMERICAL, app, fail
+from ._app import EXIT_INTERRUPTED, EXIT_NUMERICAL, app, check_outputs, fail
 
 
 def summary_table(summary: dict[str, Any]) -> str:
@@ -87,6 +87,7 @@ def simulate(
         cfg = resolve_case(case, preset, set_, t_end)
     except ConfigError as exc:
         fail(str(exc))
+    check_outputs([(output, "--output"), (summary_json, "--summary-json")], [case])
     for path, option in ((output, "--output"), (summary_json, "--summary-json")):
         if path is not None:
             check_writable(path, option)

@@ -193,6 +193,36 @@ def initial_contact_problems(cfg: Config) -> list[tuple[str, object, str]]:
     return out
 
 
+# The output arrays live in memory for the whole run (until they are written in chunks): a plan
+# that needs more than this is refused before anything runs, with the way out.
+MAX_OUTPUT_BYTES = 4 * 1024**3
+# The whirl verdict and T_t read the one-spin-period average of the whirl speed from the output
+# samples; fewer than this many samples per averaging window cannot resolve it.
+MIN_SAMPLES_PER_WHIRL_FILTER = 10
+
+
+def output_plan_problems(cfg: Config) -> list[tuple[str, object, str]]:
+    """(key, value, allowed) for an output plan the run cannot hold, or one too coarse for the
+    metrics it feeds."""
+    from .whirl import filter_length_s
+
+    rate = cfg.solver.output_rate_hz
+    n_out = int(np.floor(cfg.stop.t_end_s * rate + 1e-9)) + 2
+    columns = len(state_fields(cfg)) + L.N_OBS + len(mode_fields(cfg)) + L.N_PEAK
+    need = n_out * columns * 8
+    out: list[tuple[str, object, str]] = []
+    if need > MAX_OUTPUT_BYTES:
+        out.append(("solver.output_rate_hz", rate, f"with stop.t_end_s = {cfg.stop.t_end_s:g} s "
+                    f"the output would need {need / 1024**3:.1f} GiB of memory (at most "
+                    f"{MAX_OUTPUT_BYTES / 1024**3:.0f} GiB); lower the rate or the end time"))
+    min_rate = MIN_SAMPLES_PER_WHIRL_FILTER / filter_length_s(cfg)
+    if rate < min_rate:
+        out.append(("solver.output_rate_hz", rate, f"must be >= {min_rate:.4g} Hz: the whirl "
+                    f"verdict averages over {filter_length_s(cfg) * 1e3:.3g} ms (one spin period) "
+                    f"and needs {MIN_SAMPLES_PER_WHIRL_FILTER} samples in it"))
+    return out
+
+
 def absolute_tolerances(cfg: Config) -> np.ndarray:
     sv = cfg.solver
     if cfg.model == "B":

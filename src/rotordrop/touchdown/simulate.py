@@ -20,6 +20,7 @@ from .pack import (
     initial_state,
     mode_fields,
     n_error_states,
+    output_plan_problems,
     pack_parameters,
     solver_vector,
     state_index,
@@ -42,7 +43,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     if not isinstance(cfg, Config):
         raise TypeError("cfg must be a rotordrop Config (see rotordrop.load_preset)")
     cfg = Config.model_validate(cfg.model_dump())  # re-validate: never run an invalid case
-    if problems := initial_contact_problems(cfg):
+    if problems := initial_contact_problems(cfg) + output_plan_problems(cfg):
         from ..casefile import ConfigError
 
         raise ConfigError(problems)
