@@ -9,6 +9,7 @@ value is not a scalar).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import sys
@@ -17,6 +18,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from ._version import __version__
@@ -29,8 +31,29 @@ from .touchdown.result import Result
 _RUN_ATTRS = (
     "history", "references", "rotordrop_version", "case_toml", "config_json", "provenance_json",
     "solver_settings_json", "solver_statistics_json", "termination", "summary_json",
-    "valid_result",
+    "valid_result", "data_sha256", "record_sha256",
 )
+
+
+def data_digest(ds: xr.Dataset) -> str:
+    """SHA-256 over every variable's name, dtype, shape and bytes, in name order: a changed
+    sample anywhere changes it."""
+    h = hashlib.sha256()
+    for name in sorted(ds.variables):
+        a = np.ascontiguousarray(ds.variables[name].values)
+        h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def record_digest(attrs: dict[str, Any]) -> str:
+    """SHA-256 over what a reader trusts besides the data: case, statistics, termination,
+    summary and validity marker."""
+    h = hashlib.sha256()
+    for key in ("config_json", "solver_statistics_json", "termination", "summary_json",
+                "valid_result", "data_sha256"):
+        h.update(f"{key}={attrs.get(key, '')}\n".encode())
+    return h.hexdigest()
 
 
 def case_provenance(cfg: Config) -> dict[str, dict[str, str]]:
@@ -114,19 +137,66 @@ def save_result(result: Result, path: str | Path, *, command: str | None = None)
     ``valid_result = "false"`` and the failure as ``termination``, so that no reader mistakes
     it for a valid run; ``load_result`` refuses it unless asked with ``allow_invalid``."""
     ds = result.dataset.copy()
-    ds.attrs = {**ds.attrs, **run_attributes(result, command)}
+    attrs = run_attributes(result, command)
+    attrs["data_sha256"] = data_digest(result.dataset)
+    attrs["record_sha256"] = record_digest(attrs)
+    ds.attrs = {**ds.attrs, **attrs}
     enc = _encoding(ds)
     return atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc))
 
 
+REQUIRED_VARIABLES = ("spin_speed", "whirl_angle", "inner_ring_speed", "normal_force_peak",
+                      "radial_contact", "z")
+
+
 def load_result(path: str | Path, *, allow_invalid: bool = False) -> Result:
-    """The ``Result`` saved in a run file: config, dataset, termination, stats and summary."""
-    with xr.open_dataset(path, engine="h5netcdf") as f:
-        ds = f.load()
+    """The ``Result`` saved in a run file: config, dataset, termination, stats and summary.
+
+    The file's digests of its data and of its record are checked: a file changed after it was
+    written, one without a valid marker, or one that holds a numerical failure or a broken
+    invariant is refused (``ValueError``) unless ``allow_invalid``; then its summary says why it
+    is not valid, and so does every report made from it."""
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as f:
+            ds = f.load()
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"not a valid rotordrop run file: {path} ({exc.__class__.__name__}: "
+                         f"{exc})") from None
     attrs = dict(ds.attrs)
-    missing = [k for k in ("config_json", "termination", "summary_json") if k not in attrs]
+    missing = [k for k in ("config_json", "termination", "summary_json", "solver_statistics_json")
+               if k not in attrs]
     if missing:
-        raise ValueError(f"{path} is not a rotordrop run file (missing attributes {missing})")
+        raise ValueError(f"not a valid rotordrop run file: {path} (missing attributes {missing})")
+    absent = [v for v in REQUIRED_VARIABLES if v not in ds.variables]
+    if absent or "time" not in ds.coords:
+        raise ValueError(f"not a valid rotordrop run file: {path} (missing variables "
+                         f"{absent or ['time']})")
+    try:
+        cfg = Config.model_validate_json(attrs["config_json"])
+        stats = json.loads(attrs["solver_statistics_json"])
+        summary = json.loads(attrs["summary_json"])
+    except ValueError as exc:
+        raise ValueError(f"not a valid rotordrop run file: {path} (unreadable record: "
+                         f"{str(exc).splitlines()[0]})") from None
+    if not isinstance(summary, dict) or not isinstance(stats, dict):
+        raise ValueError(f"not a valid rotordrop run file: {path} (its summary and statistics "
+                         "must be tables)")
+    tampered = []
+    data_ds = ds.copy()
+    data_ds.attrs = {}
+    if attrs.get("data_sha256") != data_digest(data_ds):
+        tampered.append("its data do not match the digest written with them")
+    if attrs.get("record_sha256") != record_digest(attrs):
+        tampered.append("its case, summary or validity marker do not match the digest written "
+                        "with them")
+    if tampered:
+        if not allow_invalid:
+            raise ValueError(f"{path}: the run file was changed after it was written "
+                             f"({'; '.join(tampered)}); load_result(..., allow_invalid=True) "
+                             "reads it anyway")
+        summary["valid_result"] = False
+        summary["invalid_reasons"] = [*summary.get("invalid_reasons", []),
+                                      *(f"run file: {t}" for t in tampered)]
     if attrs.get("valid_result") != "true" and not allow_invalid:
         why = ""
         try:
@@ -136,9 +206,8 @@ def load_result(path: str | Path, *, allow_invalid: bool = False) -> Result:
         raise ValueError(f"{path} does not hold a valid result (termination {attrs['termination']}"
                          f"{': ' + why if why else ''}); load_result(..., allow_invalid=True) reads "
                          "it anyway")
-    cfg = Config.model_validate_json(attrs["config_json"])
-    stats = json.loads(attrs["solver_statistics_json"])
-    summary = json.loads(attrs["summary_json"])
+    if attrs.get("valid_result") != "true":
+        summary["valid_result"] = False
     ds.attrs = {k: v for k, v in attrs.items() if k not in _RUN_ATTRS}
     for var in ds.variables.values():
         var.encoding = {}

@@ -90,5 +90,68 @@ def test_atomic_write_leaves_nothing_on_interrupt(tmp_path):
 def test_not_a_run_file(tmp_path):
     p = tmp_path / "plain.nc"
     xr.Dataset({"a": ("t", np.arange(3.0))}).to_netcdf(p, engine="h5netcdf")
-    with pytest.raises(ValueError, match="not a rotordrop run file"):
+    with pytest.raises(ValueError, match="not a valid rotordrop run file"):
         rd.load_result(p)
+
+
+def _rewrite_attrs(src, dst, **changes):
+    with xr.open_dataset(src, engine="h5netcdf") as f:
+        ds = f.load()
+    for k, v in changes.items():
+        if v is None:
+            ds.attrs.pop(k, None)
+        else:
+            ds.attrs[k] = v
+    for var in ds.variables.values():
+        var.encoding = {}
+    ds.to_netcdf(dst, engine="h5netcdf")
+    return dst
+
+
+def test_a_changed_summary_or_validity_marker_is_refused(tmp_path, short_result):
+    from rotordrop.analysis.report import run_report_html
+
+    path = rd.save_result(short_result, tmp_path / "run.nc")
+    fake = json.dumps({**short_result.summary, "max_normal_force_N": 1.0,
+                       "whirl_direction": "forward"})
+    bad = _rewrite_attrs(path, tmp_path / "tampered.nc", summary_json=fake)
+    with pytest.raises(ValueError, match="changed after it was written"):
+        rd.load_result(bad)
+    res = rd.load_result(bad, allow_invalid=True)
+    assert res.summary["valid_result"] is False
+    assert "Not a valid result" in run_report_html(res)
+    no_marker = _rewrite_attrs(path, tmp_path / "nomarker.nc", valid_result=None)
+    with pytest.raises(ValueError):
+        rd.load_result(no_marker)
+    assert rd.load_result(no_marker, allow_invalid=True).summary["valid_result"] is False
+
+
+def test_changed_data_are_refused(tmp_path, short_result):
+    path = rd.save_result(short_result, tmp_path / "run.nc")
+    with xr.open_dataset(path, engine="h5netcdf") as f:
+        ds = f.load()
+    ds["normal_force_peak"].values[:] = 1.0
+    for var in ds.variables.values():
+        var.encoding = {}
+    ds.to_netcdf(tmp_path / "data.nc", engine="h5netcdf")
+    with pytest.raises(ValueError, match="its data do not match"):
+        rd.load_result(tmp_path / "data.nc")
+
+
+@pytest.mark.parametrize("summary", ["[1, 2]", "{}", "7", "not json"])
+def test_malformed_records_are_not_run_files(tmp_path, short_result, summary):
+    path = rd.save_result(short_result, tmp_path / "run.nc")
+    bad = _rewrite_attrs(path, tmp_path / "bad.nc", summary_json=summary)
+    with pytest.raises(ValueError, match="run file"):
+        rd.load_result(bad)
+
+
+def test_missing_variables_are_not_a_run_file(tmp_path, short_result):
+    path = rd.save_result(short_result, tmp_path / "run.nc")
+    with xr.open_dataset(path, engine="h5netcdf") as f:
+        ds = f.load().drop_vars("spin_speed")
+    for var in ds.variables.values():
+        var.encoding = {}
+    ds.to_netcdf(tmp_path / "short.nc", engine="h5netcdf")
+    with pytest.raises(ValueError, match="missing variables"):
+        rd.load_result(tmp_path / "short.nc")
