@@ -184,16 +184,19 @@ def load_result(path: str | Path, *, allow_invalid: bool = False) -> Result:
     tampered = []
     data_ds = ds.copy()
     data_ds.attrs = {}
-    if attrs.get("data_sha256") != data_digest(data_ds):
-        tampered.append("its data do not match the digest written with them")
-    if attrs.get("record_sha256") != record_digest(attrs):
-        tampered.append("its case, summary or validity marker do not match the digest written "
-                        "with them")
+    if "data_sha256" not in attrs and "record_sha256" not in attrs:
+        tampered.append("it carries no digests (written by a rotordrop before they existed), so "
+                        "it cannot be verified")
+    else:
+        if attrs.get("data_sha256") != data_digest(data_ds):
+            tampered.append("its data do not match the digest written with them")
+        if attrs.get("record_sha256") != record_digest(attrs):
+            tampered.append("its case, summary or validity marker do not match the digest "
+                            "written with them")
     if tampered:
         if not allow_invalid:
-            raise ValueError(f"{path}: the run file was changed after it was written "
-                             f"({'; '.join(tampered)}); load_result(..., allow_invalid=True) "
-                             "reads it anyway")
+            raise ValueError(f"{path}: the run file cannot be trusted ({'; '.join(tampered)}); "
+                             "load_result(..., allow_invalid=True) reads it anyway")
         summary["valid_result"] = False
         summary["invalid_reasons"] = [*summary.get("invalid_reasons", []),
                                       *(f"run file: {t}" for t in tampered)]

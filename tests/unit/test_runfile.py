@@ -115,7 +115,7 @@ def test_a_changed_summary_or_validity_marker_is_refused(tmp_path, short_result)
     fake = json.dumps({**short_result.summary, "max_normal_force_N": 1.0,
                        "whirl_direction": "forward"})
     bad = _rewrite_attrs(path, tmp_path / "tampered.nc", summary_json=fake)
-    with pytest.raises(ValueError, match="changed after it was written"):
+    with pytest.raises(ValueError, match="cannot be trusted"):
         rd.load_result(bad)
     res = rd.load_result(bad, allow_invalid=True)
     assert res.summary["valid_result"] is False
