@@ -146,6 +146,31 @@ def calibrate(
                              n_runs + len(targets), history)
 
 
+def calibrated_set_name(path: str | Path, base_preset: str) -> str:
+    """The name of a calibrated parameter set: the output file's stem, never a shipped preset's
+    name (its run files would cite that preset's provenance)."""
+    from .presets import available_presets
+
+    name = Path(path).stem or f"{base_preset}_calibration"
+    return name if name not in available_presets() else f"{name}_recalibrated"
+
+
+def check_targets(cfg: Config, targets: list[Target]) -> None:
+    """Refuse a target metric that runs do not report (ConfigError naming it and the allowed
+    ones). The metric names come from a 1 ms probe of the base case, not from a list that could
+    fall behind the summary."""
+    from .analysis.table import summary_row
+    from .touchdown import simulate
+
+    probe = simulate(cfg.with_overrides({"stop.t_end_s": 1e-3, "stop.stop_on_backward_whirl": False}))
+    row = summary_row(probe.summary)
+    allowed = sorted(k for k, v in row.items() if isinstance(v, int | float) and not isinstance(v, bool))
+    bad = [(f"calibrate.targets[{i}].metric", t.metric, "no run reports this numeric metric; allowed: "
+            + ", ".join(allowed)) for i, t in enumerate(targets) if t.metric not in allowed]
+    if bad:
+        raise ConfigError(bad)
+
+
 def write_calibrated_case(result: CalibrationResult, path: str | Path, base_preset: str,
                           targets: list[Target], parameters: list[Parameter], note: str = "") -> Path:
     """The calibrated parameter set as a case file (``load_config`` reads it), with provenance."""
@@ -157,7 +182,7 @@ def write_calibrated_case(result: CalibrationResult, path: str | Path, base_pres
     for t, m in zip(targets, result.metrics, strict=True):
         lines.append(f"#   {t.metric} = {m:.6g} (target {t.value:g} ± {t.scale:g}) for case {t.case}")
     lines += ["schema_version = 1", f'preset = "{base_preset}"',
-              f'parameter_set = "{base_preset}_calibrated"', ""]
+              f'parameter_set = "{calibrated_set_name(path, base_preset)}"', ""]
     # Every value that differs from the base preset: the calibrated ones and the settings of the
     # case the calibration ran on, so that the file reruns exactly that parameter set.
     from .presets import load_preset
@@ -193,9 +218,14 @@ def read_spec(data: dict[str, Any]) -> tuple[list[Target], list[Parameter], dict
         raise ConfigError([("calibrate", None, "a [calibrate] section is required")])
     params = []
     for key, b in (sec.get("parameters") or {}).items():
-        if not (isinstance(b, list) and len(b) == 2):
-            raise ConfigError([(f"calibrate.parameters.{key}", b, "give [low, high]")])
-        params.append(Parameter(key, float(b[0]), float(b[1])))
+        where = f"calibrate.parameters.{key}"
+        if not (isinstance(b, list) and len(b) == 2
+                and all(isinstance(x, int | float) and not isinstance(x, bool) for x in b)):
+            raise ConfigError([(where, b, "give [low, high], two numbers in SI")])
+        low, high = float(b[0]), float(b[1])
+        if not (np.isfinite(low) and np.isfinite(high) and low < high):
+            raise ConfigError([(where, b, "bounds must be finite with low < high")])
+        params.append(Parameter(key, low, high))
     targets = []
     for i, t in enumerate(sec.get("targets") or []):
         try:

@@ -36,7 +36,8 @@ def test_cli_writes_a_case_that_reruns(tmp_path):
     assert r.exit_code == 0, r.output
     cfg = rd.load_config(out)
     assert cfg.rotor.unbalance_kg_m == pytest.approx(2.2e-3, rel=0.02)
-    assert cfg.stop.t_end_s == 0.05 and cfg.parameter_set == "sun2021_calibrated"
+    # Named after the output file, never after a shipped preset (whose provenance it would cite).
+    assert cfg.stop.t_end_s == 0.05 and cfg.parameter_set == "cal"
     text = out.read_text()
     assert "calibrated within [0.0005, 0.005]" in text and "target 12606.5" in text
 
@@ -44,6 +45,8 @@ def test_cli_writes_a_case_that_reruns(tmp_path):
 @pytest.mark.parametrize("section, fragment", [
     ({}, "[calibrate] section"),
     ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3]}}}, "[low, high]"),
+    ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [2e-3, 1e-3]}}}, "low < high"),
+    ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": ["a", 1e-3]}}}, "two numbers"),
     ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3, 2e-3]}}}, "at least one target"),
     ({"calibrate": {"parameters": {"rotor.unbalance_kg_m": [1e-3, 2e-3]},
                     "targets": [{"metric": "x", "value": 1.0, "scale": 0.0}]}}, "must be > 0"),
@@ -61,3 +64,38 @@ def test_cli_rejects_unknown_parameter(tmp_path):
     r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
     assert r.exit_code == 2 and "rotor.unbalnce_kg_m" in r.output
     assert not (tmp_path / "o.toml").exists()
+
+
+def _spec_variant(tmp_path, old, new):
+    text = Path("examples/calibrate_first_impact.toml").read_text()
+    assert old in text
+    p = tmp_path / "spec.toml"
+    p.write_text(text.replace(old, new))
+    return p
+
+
+def test_cli_rejects_unknown_metric_before_any_run(tmp_path):
+    import re
+
+    text = Path("examples/calibrate_first_impact.toml").read_text()
+    metric = re.search(r'metric = "([^"]+)"', text).group(1)
+    p = _spec_variant(tmp_path, f'metric = "{metric}"', 'metric = "no_such_metric"')
+    r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
+    assert r.exit_code == 2 and "no_such_metric" in r.output and "allowed" in r.output
+    assert not (tmp_path / "o.toml").exists()
+
+
+def test_cli_rejects_inverted_bounds(tmp_path):
+    p = _spec_variant(tmp_path, '"rotor.unbalance_kg_m" = [5e-4, 5e-3]',
+                      '"rotor.unbalance_kg_m" = [5e-3, 5e-4]')
+    r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
+    assert r.exit_code == 2 and "low < high" in r.output
+    assert "internal error" not in r.output
+
+
+def test_calibrated_set_never_takes_a_shipped_preset_name():
+    from rotordrop.calibrate import calibrated_set_name
+
+    assert calibrated_set_name("out/sun2021_calibrated.toml", "sun2021") == \
+        "sun2021_calibrated_recalibrated"
+    assert calibrated_set_name("mine.toml", "sun2021") == "mine"

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from ..casefile import ConfigError, build_config, read_case_file
-from ._app import app, fail
+from ._app import app, check_outputs, fail
 
 
 @app.command()
@@ -22,7 +22,7 @@ def calibrate(
 ) -> None:
     """Coarse sweep of the bounded box, then a local search; the result as a rerunnable case."""
     from ..calibrate import calibrate as run
-    from ..calibrate import read_spec, write_calibrated_case
+    from ..calibrate import check_targets, read_spec, write_calibrated_case
 
     try:
         data = read_case_file(spec)
@@ -33,8 +33,10 @@ def calibrate(
         for p in params:  # every calibrated key must exist and accept both bounds
             build_config(cfg.model_dump(mode="python"), overrides={p.key: p.low})
             build_config(cfg.model_dump(mode="python"), overrides={p.key: p.high})
+        check_targets(cfg, targets)
     except ConfigError as exc:
         fail(str(exc))
+    check_outputs([(output, "--output")], [spec])
     res = run(cfg, targets, params, n_coarse=n_coarse or int(opts.get("n_coarse", 16)),
               maxiter=maxiter if maxiter is not None else int(opts.get("maxiter", 40)),
               seed=int(opts.get("seed", 0)), executor="local", workers=workers)
