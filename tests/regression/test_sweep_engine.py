@@ -136,3 +136,79 @@ def test_ctrl_c_stops_cleanly_and_keeps_finished_cases(tmp_path):
     df = load_sweep_table(out)
     assert 2 <= len(df) <= 12 and set(df["status"]) == {"ok"}
     assert not list(out.glob("**/*.part"))
+
+
+def always_killing_runner(case, out_dir, write_runs):
+    """The case with index 1 kills its worker every time; every other case is innocent."""
+    if case.index == 1:
+        time.sleep(0.3)  # let the others be in flight beside it
+        os.kill(os.getpid(), signal.SIGKILL)
+    return run_case(case, out_dir, write_runs)
+
+
+def test_only_the_case_whose_worker_died_is_charged(short, tmp_path):
+    spec = SweepSpec(grid={CTF: [0.1, 0.2, 0.3, 0.4, 2.0]})
+    res = sweep(short, spec, "local", workers=2, out_dir=tmp_path / "k", runner=always_killing_runner)
+    t = res.table.set_index("case_index")
+    assert t.loc[1, "termination"] == "worker_lost"
+    assert (t.drop(index=1)["status"] == "ok").all()  # its neighbours in flight are not charged
+    # --resume runs a lost case again (a transient failure gets its retry).
+    res2 = sweep(short, spec, "local", workers=2, out_dir=tmp_path / "k", resume=True)
+    assert res2.n_run == 1 and set(res2.table["status"]) == {"ok"}
+
+
+def test_dask_worker_killed_charges_no_innocent_case(short, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    spec = SweepSpec(grid={CTF: [0.1, 0.2, 0.3, 2.0]})
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        res = sweep(short, spec, client, out_dir=tmp_path / "d", runner=always_killing_runner)
+    t = res.table.set_index("case_index")
+    assert t.loc[1, "status"] != "ok"
+    assert (t.drop(index=1)["status"] == "ok").all()
+
+
+def test_second_writer_is_locked_out(short, tmp_path):
+    from rotordrop.sweep import store
+
+    out = tmp_path / "s"
+    lock = store.take_lock(out)
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        lock.write_text(f"{holder.pid}\n")
+        with pytest.raises(ValueError, match=f"process {holder.pid}"):
+            sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out)
+    finally:
+        holder.kill()
+        holder.wait()
+    # The holder is gone: its stale lock is taken over.
+    res = sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out)
+    assert res.n_run == 1 and not (out / ".lock").exists()
+
+
+def test_unreachable_scheduler_fails_fast_and_creates_nothing(short, tmp_path):
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match="cannot reach the Dask scheduler"):
+        sweep(short, SweepSpec(grid={CTF: [0.1]}), "tcp://127.0.0.1:1", out_dir=tmp_path / "x")
+    assert time.perf_counter() - t0 < 10.0
+    assert not (tmp_path / "x").exists()
+
+
+def test_bad_studies_are_refused(short, tmp_path):
+    with pytest.raises(ValueError, match="plans no case"):
+        sweep(short, SweepSpec(grid={CTF: []}), "serial")
+    big = SweepSpec(grid={CTF: [0.1, 0.2]}, random={"rotor.unbalance_phase_rad": "uniform:0:6"},
+                    n_samples=600_000)
+    with pytest.raises(ValueError, match="force"):
+        sweep(short, big, "serial")
+    out = tmp_path / "c"
+    sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out)
+    (out / "sweep.json").write_text("{not json")
+    with pytest.raises(ValueError, match=r"sweep\.json"):
+        sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out, resume=True)
+    out2 = tmp_path / "f"
+    sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out2)
+    (out2 / "cases" / "0123456789abcdef.json").write_text('{"case_id": "0123456789abcdef"}')
+    with pytest.raises(ValueError, match="does not belong to this study"):
+        sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out2, resume=True)

@@ -9,7 +9,7 @@ import typer
 from pydantic import ValidationError
 
 from ..casefile import ConfigError, build_config, parse_set_option, read_case_file
-from ._app import EXIT_INTERRUPTED, app, fail
+from ._app import EXIT_INTERRUPTED, app, check_outputs, fail
 
 
 @app.command()
@@ -30,6 +30,10 @@ def sweep(
         min=1, help="local worker processes (default: cores)")] = None,
     scheduler: Annotated[str | None, typer.Option(help="Dask scheduler address, tcp://HOST:PORT")] = None,
     resume: Annotated[bool, typer.Option("--resume", help="continue the study in --output")] = False,
+    retry_failed: Annotated[bool, typer.Option(
+        "--retry-failed", help="with --resume: run again the cases that ended in an error")] = False,
+    force: Annotated[bool, typer.Option(
+        "--force", help="run a study of more than a million cases")] = False,
     summaries_only: Annotated[bool, typer.Option(
         "--summaries-only", help="no run file per case (large studies, no shared disk)")] = False,
     serial: Annotated[bool, typer.Option("--serial", help="run in this process")] = False,
@@ -63,10 +67,16 @@ def sweep(
         fail(f"sweep: {exc}")
     if not spec.grid and not spec.random:
         fail("sweep: give at least one --grid or --random (or a [sweep] section)")
+    if samples is not None and not spec.random:
+        fail(f"--samples = {samples}: draws need at least one --random parameter")
+    if output.exists() and not output.is_dir():
+        fail(f"--output = {str(output)!r}: exists and is not a folder; give a study folder")
+    check_outputs([(output / "summary.parquet", "--output")], [case])
     executor = "serial" if serial else (scheduler or "local")
     try:
         res = run_sweep(cfg, spec, executor, out_dir=output, workers=workers, resume=resume,
-                        write_runs=not summaries_only, progress=not quiet)
+                        write_runs=not summaries_only, progress=not quiet,
+                        retry_failed=retry_failed, force=force)
     except ValueError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

@@ -77,20 +77,28 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 def _run_pool(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[Row], None],
               workers: int) -> None:
-    """At most ``workers`` cases in flight, longest first; a case whose worker died is retried
-    once on a fresh pool, then recorded as ``worker_lost``."""
+    """At most ``workers`` cases in flight, longest first.
+
+    When a worker dies, every case in flight on that pool fails alike, so none of them is
+    charged yet: each is run again alone on a pool of its own, where a death can only be its
+    own. A case whose own worker died twice is recorded as ``worker_lost``; the innocent ones
+    simply finish."""
     pending = deque(cases)
+    suspects: deque[Case] = deque()
     attempts: Counter[int] = Counter()
     ctx = _mp_context()
-    while pending:
-        pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=init_worker)
+    while pending or suspects:
+        alone = bool(suspects)
+        queue = suspects if alone else pending
+        size = 1 if alone else workers
+        pool = ProcessPoolExecutor(size, mp_context=ctx, initializer=init_worker)
         inflight: dict[Any, Case] = {}
         broken = False
         clean = False
         try:
-            while (pending and not broken) or inflight:
-                while pending and not broken and len(inflight) < workers:
-                    c = pending.popleft()
+            while (queue and not broken) or inflight:
+                while queue and not broken and len(inflight) < size:
+                    c = queue.popleft()
                     inflight[pool.submit(call, c)] = c
                 done, _ = wait(list(inflight), return_when=FIRST_COMPLETED)
                 for f in done:
@@ -99,11 +107,14 @@ def _run_pool(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[
                         row = f.result()
                     except BrokenProcessPool:
                         broken = True
+                        if not alone:
+                            suspects.append(c)
+                            continue
                         attempts[c.index] += 1
                         if attempts[c.index] >= 2:
-                            on_row(lost_row(c, "its worker process died twice"))
+                            on_row(lost_row(c, "its own worker process died twice"))
                         else:
-                            pending.appendleft(c)
+                            suspects.appendleft(c)
                         continue
                     on_row(row)
             clean = True
@@ -136,6 +147,11 @@ def _run_dask(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[
         raise
 
 
+# A study this large (ten million draws would take ≈ 40 min and ≈ 37 GB of manifest before the
+# first case runs) is almost always a typo; it runs when asked with force.
+MAX_CASES_WITHOUT_FORCE = 1_000_000
+
+
 def sweep(
     cfg: Config,
     spec: SweepSpec,
@@ -147,6 +163,8 @@ def sweep(
     write_runs: bool = True,
     progress: bool = False,
     runner: Callable[..., Row] = run_case,
+    retry_failed: bool = False,
+    force: bool = False,
 ) -> SweepResult:
     """Run every case of ``spec`` on top of ``cfg``.
 
@@ -154,22 +172,51 @@ def sweep(
     ``"serial"`` (this process), a ``dask.distributed.Client``, or a scheduler address
     (``"tcp://host:8786"``). With ``out_dir`` every case is recorded as it finishes
     (``cases/``), and ``summary.parquet`` is written at the end (also after Ctrl-C);
-    ``resume=True`` skips the cases already recorded there.
+    ``resume=True`` skips the cases already recorded there, except those whose worker was lost
+    (and, with ``retry_failed``, those that ended in an error). A lock file keeps a second
+    writer out of the folder; a spec of more than ``MAX_CASES_WITHOUT_FORCE`` cases needs
+    ``force``.
     """
     t0 = time.perf_counter()
+    n_planned = spec.n_cases
+    if n_planned == 0:
+        raise ValueError("the sweep spec plans no case (an empty grid list?)")
+    if n_planned > MAX_CASES_WITHOUT_FORCE and not force:
+        raise ValueError(f"the sweep spec plans {n_planned} cases (more than "
+                         f"{MAX_CASES_WITHOUT_FORCE}); pass force=True (--force) if you mean it")
     cases = expand(cfg, spec)
     out = Path(out_dir) if out_dir is not None else None
+    # A scheduler that cannot be reached is found before any folder is made.
+    client, own_client = (None, False)
+    if executor not in (None, "local", "serial"):
+        client, own_client = _client(executor)
     done: dict[str, Row] = {}
-    if out is not None:
-        if (out / store.MANIFEST).exists():
-            if not resume:
-                raise ValueError(f"{out} already holds a study; pass resume=True (--resume) to "
-                                 "continue it, or choose another folder")
-            store.check_same_study(out, cfg, spec)
-            done = store.finished_rows(out)
-        (out / "cases").mkdir(parents=True, exist_ok=True)
-        store.remove_stale_temporaries(out)
-        store.write_manifest(out, cfg, spec, cases)
+    lock = None
+    try:
+        if out is not None:
+            lock = store.take_lock(out)
+            if (out / store.MANIFEST).exists():
+                if not resume:
+                    raise ValueError(f"{out} already holds a study; pass resume=True (--resume) "
+                                     "to continue it, or choose another folder")
+                store.check_same_study(out, cfg, spec)
+                done = store.finished_rows(out, {c.case_id for c in cases}, retry_failed)
+            (out / "cases").mkdir(parents=True, exist_ok=True)
+            store.remove_stale_temporaries(out)
+            store.write_manifest(out, cfg, spec, cases)
+        return _sweep_cases(cfg, spec, cases, out, done, executor, client, workers,
+                            write_runs, progress, runner, t0)
+    finally:
+        if own_client and client is not None:
+            client.close()
+        if lock is not None:
+            store.release_lock(lock)
+
+
+def _sweep_cases(cfg: Config, spec: SweepSpec, cases: list[Case], out: Path | None,
+                 done: dict[str, Row], executor: Any, client: Any, workers: int | None,
+                 write_runs: bool, progress: bool, runner: Callable[..., Row],
+                 t0: float) -> SweepResult:
     todo, seen = [], set(done)
     for c in sorted(cases, key=lambda c: (-c.expected_cost, c.index)):
         if c.case_id not in seen:
@@ -201,12 +248,7 @@ def sweep(
             warm()  # once in the parent: forked workers inherit the loaded kernels
             _run_pool(todo, call, on_row, workers or default_workers())
         else:
-            client, own = _client(executor)
-            try:
-                _run_dask(todo, call, on_row, client)
-            finally:
-                if own:
-                    client.close()
+            _run_dask(todo, call, on_row, client)
     finally:
         if bar is not None:
             bar.close()
@@ -220,6 +262,9 @@ def sweep(
                        time.perf_counter() - t0)
 
 
+SCHEDULER_TIMEOUT_S = 5.0
+
+
 def _client(executor: Any) -> tuple[Any, bool]:
     if isinstance(executor, str):
         try:
@@ -227,7 +272,12 @@ def _client(executor: Any) -> tuple[Any, bool]:
         except ImportError:
             raise ValueError("a Dask scheduler needs the optional dependency: "
                              "pip install 'rotordrop[dask]'") from None
-        return Client(executor), True
+        try:
+            return Client(executor, timeout=SCHEDULER_TIMEOUT_S), True
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ValueError(f"cannot reach the Dask scheduler {executor!r} within "
+                             f"{SCHEDULER_TIMEOUT_S:g} s ({exc.__class__.__name__}); is it "
+                             "running, and is the address tcp://HOST:PORT?") from None
     if hasattr(executor, "submit") and hasattr(executor, "run"):
         return executor, False
     raise ValueError(f"executor must be None, 'local', 'serial', a dask Client or a scheduler "

@@ -8,6 +8,7 @@ and ``--resume`` continues from what is on disk.
 from __future__ import annotations
 
 import json
+import os
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -46,7 +47,13 @@ def read_manifest(out: Path) -> dict[str, Any]:
     p = out / MANIFEST
     if not p.exists():
         raise ValueError(f"{out} holds no study ({MANIFEST} is missing)")
-    return json.loads(p.read_text())
+    try:
+        m = json.loads(p.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{p}: not a readable study manifest ({exc.__class__.__name__})") from None
+    if not isinstance(m, dict) or not {"base_config", "spec", "cases"} <= set(m):
+        raise ValueError(f"{p}: not a rotordrop study manifest")
+    return m
 
 
 def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
@@ -76,16 +83,68 @@ def write_row(out: Path, row: dict[str, Any]) -> None:
     atomic_write(row_path(out, row["case_id"]), lambda tmp: tmp.write_text(text))
 
 
-def finished_rows(out: Path) -> dict[str, dict[str, Any]]:
-    """case id → row of every case recorded on disk."""
+def finished_rows(out: Path, case_ids: set[str] | None = None,
+                  retry_failed: bool = False) -> dict[str, dict[str, Any]]:
+    """case id → row of every case recorded on disk that counts as finished: a lost worker is
+    never a result (the case runs again), nor, with ``retry_failed``, an error. A row that
+    does not belong to the study is refused, naming its file."""
     rows = {}
     for p in sorted((out / "cases").glob("*.json")):
         try:
             row = json.loads(p.read_text())
         except (OSError, json.JSONDecodeError):
-            continue  # not ours, or unreadable: the case is computed again
-        rows[row["case_id"]] = row
+            continue  # unreadable (a write that never finished): the case is computed again
+        cid = row.get("case_id") if isinstance(row, dict) else None
+        if cid is None or p.stem != cid or (case_ids is not None and cid not in case_ids):
+            raise ValueError(f"{p}: a row that does not belong to this study; move it out of "
+                             f"{out / 'cases'} to resume")
+        if row.get("termination") == "worker_lost":
+            continue
+        if retry_failed and row.get("status") != "ok":
+            continue
+        rows[cid] = row
     return rows
+
+
+LOCK = ".lock"
+
+
+def take_lock(out: Path) -> Path:
+    """Claim the study folder for this process (its pid in ``.lock``); a folder held by a live
+    process is refused with that pid, a lock left by a dead one is taken over."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / LOCK
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                pid = int(path.read_text().strip() or "0")
+            except (OSError, ValueError):
+                pid = 0
+            if pid > 0 and pid != os.getpid() and _alive(pid):
+                raise ValueError(f"{out} is in use by another rotordrop sweep (process {pid}); "
+                                 "wait for it, or stop it") from None
+            path.unlink(missing_ok=True)  # left behind by a process that is gone
+            continue
+        with os.fdopen(fd, "w") as fh:
+            fh.write(f"{os.getpid()}\n")
+        return path
+    raise ValueError(f"{out}: cannot take the study lock {path}")
+
+
+def release_lock(path: Path) -> None:
+    path.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def table_metadata(base: Config, spec: SweepSpec) -> dict[str, str]:
