@@ -130,5 +130,70 @@ def test_a_fifo_or_folder_is_never_replaced(tmp_path):
     assert r.exit_code == 2 and folder.is_dir()
 
 
+@pytest.fixture(scope="module")
+def run_file(tmp_path_factory):
+    import rotordrop as rd
+
+    d = tmp_path_factory.mktemp("runs")
+    res = rd.simulate(rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.002}))
+    return rd.save_result(res, d / "run.nc")
+
+
+def _tampered(run_file, tmp_path, **attrs):
+    import xarray as xr
+
+    with xr.open_dataset(run_file, engine="h5netcdf") as f:
+        ds = f.load()
+    ds.attrs.update(attrs)
+    for var in ds.variables.values():
+        var.encoding = {}
+    out = tmp_path / "tampered.nc"
+    ds.to_netcdf(out, engine="h5netcdf")
+    return out
+
+
+# (name, arguments with RUN / TAMPERED / TMP placeholders, exit code, message fragment)
+COMMAND_ROWS = [
+    ("report of a tampered run file", ["report", "TAMPERED", "-o", "TMP/r.html"], 2,
+     "cannot be trusted"),
+    ("plot of a tampered run file", ["plot", "TAMPERED", "-o", "TMP/f.png"], 2, "cannot be trusted"),
+    ("plot onto its own run file", ["plot", "RUN", "-o", "RUN"], 2, "--output"),
+    ("report onto its own run file", ["report", "RUN", "-o", "RUN"], 2, "is an input"),
+    ("plot of no file", ["plot", "TMP/none.nc", "-o", "TMP/f.png"], 2, "no such file"),
+    ("plot of a text file", ["plot", "TMP/text.nc", "-o", "TMP/f.png"], 2,
+     "not a valid rotordrop run file"),
+    ("sweep onto a file", ["sweep", "--grid", f"{CTF}=0.1,0.2", "-o", "TMP/text.nc"], 2,
+     "not a folder"),
+    ("sweep with samples and no random", ["sweep", "--grid", f"{CTF}=0.1", "--samples", "5",
+                                          "-o", "TMP/s"], 2, "--random"),
+    ("sweep with an empty grid", ["sweep", "--grid", f"{CTF}=0.1:0.2:0", "-o", "TMP/s"], 2, ""),
+    ("sweep to an unreachable scheduler", ["sweep", "--grid", f"{CTF}=0.1", "--scheduler",
+                                           "tcp://127.0.0.1:1", "-o", "TMP/s"], 2,
+     "cannot reach the Dask scheduler"),
+    ("simulate with an unknown preset", ["simulate", "--preset", "nosuch"], 2, "nosuch"),
+    ("simulate with a bool t_end", ["simulate", "--set", "stop.t_end_s=false"], 2,
+     "not the boolean false"),
+]
+
+
+@pytest.mark.parametrize(("name", "args", "code", "fragment"), COMMAND_ROWS,
+                         ids=[r[0] for r in COMMAND_ROWS])
+def test_bad_command_row(tmp_path, run_file, name, args, code, fragment):
+    (tmp_path / "text.nc").write_text("not netcdf")
+    tampered = _tampered(run_file, tmp_path, summary_json="{}")
+    before = run_file.read_bytes()
+    argv = [a.replace("TAMPERED", str(tampered)).replace("RUN", str(run_file))
+            .replace("TMP", str(tmp_path)) for a in args]
+    t0 = time.perf_counter()
+    r = CliRunner().invoke(app, argv)
+    assert time.perf_counter() - t0 < 20.0
+    assert r.exit_code == code, r.output[-2000:]
+    assert fragment in r.output
+    assert "internal error" not in r.output and "Traceback" not in r.output
+    assert run_file.read_bytes() == before
+    assert not (tmp_path / "r.html").exists() and not (tmp_path / "f.png").exists()
+    assert not (tmp_path / "s").exists()
+
+
 def test_table_is_large_enough():
-    assert len(ROWS) + len(ANGULAR) >= 25
+    assert len(ROWS) + len(ANGULAR) + len(COMMAND_ROWS) >= 40
