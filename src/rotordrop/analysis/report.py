@@ -203,7 +203,8 @@ def _lower_section(result, h2: str) -> list[str]:
 
 
 COMPARE_KEYS = (
-    "termination", "whirl_direction", "transition_time_s", "whirl_speed_all_mean_rad_s",
+    "termination", "valid_result", "whirl_direction", "whirl_kind", "first_out_of_validity_s",
+    "transition_time_s", "whirl_speed_all_mean_rad_s",
     "whirl_speed_steady_mean_rad_s", "max_normal_force_N", "max_normal_force_over_C",
     "exceeds_rated_dynamic_load", "max_radial_deflection_m", "n_axial_bounces",
     "steady_axial_position_m", "t_end_s",
@@ -229,6 +230,11 @@ def report_html(results: Sequence[Any], sources: Sequence[str] | None = None,
         header = ["metric"] + [f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}"
                                for r in results]
         rows = [[k] + [r.summary.get(k, float("nan")) for r in results] for k in COMPARE_KEYS]
+        # The headline warnings of every run, before the comparison that would hide them.
+        for r in results:
+            tag = f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}: "
+            body += [w.replace('<p class="warn">', f'<p class="warn">{html.escape(tag)}', 1)
+                     for w in _warnings(r.summary)]
         body += ["<h2>Comparison</h2>", _table(header, rows)]
         for r, src in zip(results, sources, strict=True):
             body += _run_section(r, src, 2)
