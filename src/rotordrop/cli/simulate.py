@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -55,18 +54,6 @@ def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
     return build_config(data, preset=preset, overrides=overrides)
 
 
-def check_writable(path: Path, option: str) -> None:
-    parent = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        fail(f"{option} = {str(path)!r}: is a folder; give a file name")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        fail(f"{option} = {str(path)!r}: cannot create its folder ({exc.strerror})")
-    if not os.access(parent, os.W_OK):
-        fail(f"{option} = {str(path)!r}: folder is not writable")
-
-
 @app.command()
 def simulate(
     case: Annotated[Path | None, typer.Argument(help="TOML case file")] = None,
@@ -88,9 +75,6 @@ def simulate(
     except ConfigError as exc:
         fail(str(exc))
     check_outputs([(output, "--output"), (summary_json, "--summary-json")], [case])
-    for path, option in ((output, "--output"), (summary_json, "--summary-json")):
-        if path is not None:
-            check_writable(path, option)
     try:
         res = run(cfg, progress=not quiet)
         if output is not None:

@@ -201,13 +201,18 @@ MAX_OUTPUT_BYTES = 4 * 1024**3
 MIN_SAMPLES_PER_WHIRL_FILTER = 10
 
 
+def n_output_samples(cfg: Config) -> int:
+    """Rows of the output arrays: every sample time k/rate up to t_end, and one to spare."""
+    return int(np.floor(cfg.stop.t_end_s * cfg.solver.output_rate_hz + 1e-9)) + 2
+
+
 def output_plan_problems(cfg: Config) -> list[tuple[str, object, str]]:
     """(key, value, allowed) for an output plan the run cannot hold, or one too coarse for the
     metrics it feeds."""
     from .whirl import filter_length_s
 
     rate = cfg.solver.output_rate_hz
-    n_out = int(np.floor(cfg.stop.t_end_s * rate + 1e-9)) + 2
+    n_out = n_output_samples(cfg)
     columns = len(state_fields(cfg)) + L.N_OBS + len(mode_fields(cfg)) + L.N_PEAK
     need = n_out * columns * 8
     out: list[tuple[str, object, str]] = []

@@ -20,6 +20,7 @@ from .pack import (
     initial_state,
     mode_fields,
     n_error_states,
+    n_output_samples,
     output_plan_problems,
     pack_parameters,
     solver_vector,
@@ -55,7 +56,7 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None) ->
     sv = solver_vector(cfg)
     t_end = cfg.stop.t_end_s
     dt_out = sv[L.SV_OUT_DT]
-    n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
+    n_out = n_output_samples(cfg)
     n_state = y.size
     n_err = n_error_states(cfg)
     out_y = np.zeros((n_out, n_state))
