@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit
 
 from .events_b import (
+    ZERO_SLIP,  # one threshold for both models
     apply_event_b,
     contact_event_rates_b,
     contact_event_scales_b,
@@ -95,10 +96,6 @@ def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, 
     g[EV_RING] = mode[MD_RING] * y[S_BD] if mode[MD_RING] != 0 else o[O_G_RING]
     for k in range(N_EVENT_A, N_EVENT):
         g[k] = 1.0  # the lower-bearing events of model B never fire here
-
-
-# A slip velocity below this (m/s, rad/s) is zero for the choice of a slip direction.
-ZERO_SLIP = 1e-6
 
 
 @njit(cache=True, error_model="numpy")
