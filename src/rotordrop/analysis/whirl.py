@@ -35,23 +35,26 @@ def transition_time_paper(t: np.ndarray, w: np.ndarray, horizon_s: float, window
     n_w = max(round(window_s / dt), 1)
     n = t.size
     csum = np.concatenate([[0.0], np.cumsum(w)])
-    end = np.minimum(np.arange(n) + n_h, n - 1)  # last sample of each horizon
-    start = np.maximum(end - n_w, 0)
-    m = (csum[end + 1] - csum[start]) / (end + 1 - start)
-    # Running max/min of ᾱ̇ over [i, i + n_h] (shrinking at the end of the run).
+    last_candidate = n - 1 - min(n_h, (n - 1) // 2)
     size = n_h + 1
-    origin = -(size // 2)
-    hi = maximum_filter1d(w, size, origin=origin, mode="nearest")
-    lo = minimum_filter1d(w, size, origin=origin, mode="nearest")
-    tail_hi = np.flip(np.maximum.accumulate(np.flip(w)))
-    tail_lo = np.flip(np.minimum.accumulate(np.flip(w)))
-    short = np.arange(n) + n_h > n - 1
-    hi[short] = tail_hi[short]
-    lo[short] = tail_lo[short]
-    band = tolerance * np.abs(m)
-    room = np.arange(n) <= n - 1 - min(n_h, (n - 1) // 2)
-    ok = np.nonzero((hi - m <= band) & (m - lo <= band) & room)[0]
-    return float(t[ok[0]]) if ok.size else float("nan")
+    # Candidates in blocks from the start, so that a run that settles early costs little.
+    block = max(n_h, 20_000)
+    for i0 in range(0, last_candidate + 1, block):
+        i1 = min(i0 + block, last_candidate + 1)
+        idx = np.arange(i0, i1)
+        end = np.minimum(idx + n_h, n - 1)  # last sample of each horizon
+        start = np.maximum(end - n_w, 0)
+        m = (csum[end + 1] - csum[start]) / (end + 1 - start)
+        # Running max/min of ᾱ̇ over [i, i + n_h]; "nearest" repeats the last sample, which
+        # is the horizon cut at the end of the run.
+        seg = w[i0 : min(i1 - 1 + n_h, n - 1) + 1]
+        hi = maximum_filter1d(seg, size, origin=-(size // 2), mode="nearest")[: i1 - i0]
+        lo = minimum_filter1d(seg, size, origin=-(size // 2), mode="nearest")[: i1 - i0]
+        band = tolerance * np.abs(m)
+        ok = np.flatnonzero((hi - m <= band) & (m - lo <= band))
+        if ok.size:
+            return float(t[i0 + ok[0]])
+    return float("nan")
 
 
 def transition_time_sliding(t: np.ndarray, w: np.ndarray, window_s: float, tolerance: float) -> float:
