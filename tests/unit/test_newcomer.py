@@ -233,7 +233,7 @@ def test_a_first_run_says_it_compiles(monkeypatch, capsys):
     import importlib
 
     driver = importlib.import_module("rotordrop.touchdown.driver")
-    monkeypatch.setattr(driver, "compile_expected", lambda: True)
+    monkeypatch.setattr(driver, "compile_expected", lambda model="A": True)
     rd.simulate(rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.001}), progress=True)
     assert "compiling the kernels (first run only" in capsys.readouterr().err
     monkeypatch.undo()

@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 
 from ..config import Config
+from ..models import get_model
+from ..solver.integrator import Output, PeakMemory, State, integrate, is_compiled, start
 from . import layout as L
-from .events import event_values, settle_modes
-from .integrator import integrate
 from .output import (
     CHUNK_ROWS,
     LOG_ROWS,
@@ -41,7 +41,6 @@ from .pack import (
     state_index,
 )
 from .result import Result
-from .rhs import evaluate
 from .stopping import TERMINATION_BY_STATUS
 from .whirl import classify_whirl, filter_length_s, stops_run
 
@@ -157,15 +156,10 @@ def temporary_beside(path: Path) -> Path:
     return path.parent / f".{path.name}.{uuid.uuid4().hex[:12]}.part"
 
 
-def compile_expected() -> bool:
-    """Whether the next run compiles the integration kernel (no compiled version in this
-    process and none in numba's on-disk cache), so that a first run can say why it waits."""
-    if integrate.signatures:
-        return False
-    try:
-        return not integrate._cache._cache_file._load_index()
-    except Exception:  # numba's cache internals differ between versions: say nothing
-        return False
+def compile_expected(model: str = "A") -> bool:
+    """Whether the next run of ``model`` compiles the integration kernel (no compiled version in
+    this process and none in numba's on-disk cache), so that a first run can say why it waits."""
+    return not is_compiled(get_model(model).tag)
 
 
 class _DeferredInterrupt:
@@ -206,9 +200,11 @@ class _DeferredInterrupt:
 def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     """Integrate the case, emptying the kernel's buffers into ``sink``; (termination, stats,
     t reached, final state, kernel wall time)."""
+    model = get_model(cfg.model)
+    w = model.wiring
     p = pack_parameters(cfg)
     y = initial_state(cfg)
-    mode = initial_mode(y, p, cfg.initial_state.inner_ring_speed_rad_s)
+    mode = initial_mode(y, p, cfg.initial_state.inner_ring_speed_rad_s, cfg.model)
     atol = absolute_tolerances(cfg)
     sv = solver_vector(cfg)
     t_end = cfg.stop.t_end_s
@@ -224,14 +220,14 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     out_y = np.zeros((cap, n_state))
     out_o = np.zeros((cap, L.N_OBS))
     out_mode = np.zeros((cap, len(mode_fields(cfg))))
-    out_peak = np.zeros((cap, L.N_PEAK))
+    out_peak = np.zeros((cap, w.peak_obs.size))
     clog = np.full((LOG_ROWS, L.N_LOG), np.nan)
-    cstate = np.zeros((L.N_CHANNEL, L.N_CSTATE))
+    cstate = np.zeros((w.channel_slot.size, L.N_CSTATE))
     cstate[:, L.CS_LAST_ROW] = -1.0
     ptr = np.zeros(L.N_PTR, dtype=np.int64)
     ptr[L.PTR_TOTAL] = n_out
     ptr[L.PTR_RESERVE] = reserve
-    peak = np.zeros(L.N_PEAK)
+    peak = np.zeros(w.peak_obs.size)
     stats = np.zeros(L.N_STAT)
     stats[L.ST_T_RC] = -1.0
     stats[L.ST_T_AC] = -1.0
@@ -241,7 +237,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     f = np.zeros(n_state)
     o_cur = np.zeros(L.N_OBS)
     g_cur = np.zeros(L.N_EVENT)
-    work = np.zeros(L.N_WORK)
+    work = np.zeros(model.n_work)
     # A start in contact (only with initial_state.allow_initial_contact) is a contact at t = 0.
     fields = [name for name, _, _ in mode_fields(cfg)]
     for flag, st_n, st_t in (("radial_contact", L.ST_NRC, L.ST_T_RC),
@@ -250,23 +246,23 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
         if flag in fields and mode[fields.index(flag)] == 1:
             stats[st_n] += 1.0
             stats[st_t] = 0.0
-    evaluate(0.0, y, mode, p, f, o_cur, work)
-    settle_modes(0.0, y, mode, p, f, o_cur, work)
-    evaluate(0.0, y, mode, p, f, o_cur, work)
-    event_values(y, mode, p, o_cur, g_cur)
-    for ch, slot in enumerate(sv[[L.SV_SLOT_RC, L.SV_SLOT_AC, L.SV_SLOT_RC_L]].astype(int)):
-        cstate[ch, L.CS_COUNT] = stats[L.CHANNEL_ONSET_STAT[ch]]
+    h_state = np.array([cfg.solver.first_step_s, 1.0, 0.0])
+    st = State(y, f, mode, o_cur, g_cur, work, h_state)
+    start(model.tag, 0.0, st, p)
+    for ch, slot in enumerate(w.channel_slot):
+        cstate[ch, L.CS_COUNT] = stats[w.channel_onset_stat[ch]]
         if slot >= 0 and mode[slot] == 1:
             cstate[ch, L.CS_OPEN] = 1.0
             cstate[ch, L.CS_ON] = 0.0
-            cstate[ch, L.CS_PEAK] = abs(o_cur[L.CHANNEL_FORCE_OBS[ch]])
-            cstate[ch, L.CS_QMAX] = abs(o_cur[L.CHANNEL_BALL_OBS[ch]])
-    h_state = np.array([cfg.solver.first_step_s, 1.0, 0.0])
+            cstate[ch, L.CS_PEAK] = abs(o_cur[w.channel_force[ch]])
+            cstate[ch, L.CS_QMAX] = abs(o_cur[w.channel_secondary[ch]])
     # The last accepted step (dense output and peak channels) for the peak search.
     pk_y = np.zeros(n_state)
     pk_K = np.zeros((7, n_state))
     pk_mode = np.zeros_like(mode)
-    pk_s = np.zeros(4 + 2 * L.N_PEAK)
+    pk_s = np.zeros(4 + 2 * w.peak_obs.size)
+    out = Output(out_y, out_o, out_mode, out_peak, peak, ptr, clog, cstate)
+    mem = PeakMemory(pk_y, pk_K, pk_mode, pk_s)
 
     def flush(t_now: float, final: bool = False) -> None:
         """Hand the finished rows to the sink; keep the ones a later peak may still change."""
@@ -279,7 +275,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             for a in (out_y, out_o, out_mode, out_peak):
                 a[:keep] = a[m:used].copy()
             ptr[L.PTR_BASE] += m
-        nonlocal clog
+        nonlocal clog, out
         n_log = int(ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
         # A contact ended more than two steps ago can no longer gain a located peak.
         done = n_log if final else int(np.searchsorted(clog[:n_log, L.LG_OFF],
@@ -292,6 +288,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             # Thousands of contacts within two steps (chatter): the log grows rather than hand
             # over rows that may still change, or stall the run.
             clog = np.concatenate([clog, np.full_like(clog, np.nan)])
+            out = out._replace(log=clog)
 
     returns = np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:]
     check_t = cfg.stop.whirl_check_time_s
@@ -304,7 +301,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
 
         from tqdm.auto import tqdm
 
-        if compile_expected():
+        if compile_expected(cfg.model):
             print("rotordrop: compiling the kernels (first run only, about 40 s; cached after)",
                   file=sys.stderr, flush=True)
         bar = tqdm(total=t_end, unit="s", desc="touchdown", leave=False)
@@ -317,9 +314,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
                 i_ret = int(np.searchsorted(returns, t, side="right"))
                 t_ret = min(float(returns[i_ret]) if i_ret < returns.size else t_stop, t_stop)
                 tk = time.perf_counter()
-                t = integrate(t, t_ret, t_stop, y, f, mode, p, atol, sv, n_err, h_state, stats,
-                              out_y, out_o, out_mode, out_peak, ptr, peak, o_cur, g_cur, pk_y,
-                              pk_K, pk_mode, pk_s, clog, cstate)
+                t = integrate(model.tag, w, t, t_ret, t_stop, st, p, atol, sv, stats, out, mem)
                 t_kernel += time.perf_counter() - tk
                 interrupt.check()
                 if (cap - (ptr[L.PTR_NEXT] - ptr[L.PTR_BASE]) < reserve + lookback
@@ -347,7 +342,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
         if bar is not None:
             bar.close()
     # Contacts still open at the end are logged with no end time.
-    for ch in range(L.N_CHANNEL):
+    for ch in range(w.channel_slot.size):
         if cstate[ch, L.CS_OPEN] == 1.0:
             row = int(ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
             if row >= clog.shape[0]:

@@ -1,7 +1,7 @@
 """Event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
 
-These are model A's; the integrator calls them for every model, and each hands a model-B
-parameter vector to its counterpart in :mod:`.events_b`.
+These are model A's (model B's are in :mod:`.events_b`); the generic integrator reaches them
+through the model's binding (:mod:`rotordrop.models.rigid_3dof`).
 
 Every event function is written so that the event happens when it goes from > 0 to ≤ 0:
 
@@ -19,15 +19,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events_b import (
-    ZERO_SLIP,  # one threshold for both models
-    apply_event_b,
-    contact_event_rates_b,
-    contact_event_scales_b,
-    event_values_b,
-    settle_modes_b,
-    turn_slip_b,
-)
 from .layout import (
     EV_AX,
     EV_AXIAL,
@@ -41,7 +32,6 @@ from .layout import (
     MD_FACE,
     MD_RC,
     MD_RING,
-    MODEL_B,
     N_EVENT,
     N_EVENT_A,
     O_DV,
@@ -61,7 +51,6 @@ from .layout import (
     P_CLEAR,
     P_FACE_LATERAL,
     P_GAP_A,
-    P_MODEL,
     S_BD,
     S_VX,
     S_VY,
@@ -69,17 +58,19 @@ from .layout import (
     S_X,
     S_Y,
     S_Z,
+    ST_NAC,
+    ST_NRC,
+    ST_T_AC,
+    ST_T_RC,
 )
 from .physics import polar_kinematics
 from .rhs import evaluate
+from .stick import ZERO_SLIP
 
 
 @njit(cache=True, error_model="numpy")
 def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, g: np.ndarray) -> None:
     """Fill ``g`` (length N_EVENT) from the state, mode and observables at one point."""
-    if p[P_MODEL] == MODEL_B:
-        event_values_b(y, mode, p, o, g)
-        return
     dr = o[O_R] - p[P_CLEAR]
     da = -(y[S_Z] + p[P_GAP_A])  # signed: negative while the axial gap is open
     g[EV_RADIAL] = dr if mode[MD_RC] == 1 else -dr
@@ -150,8 +141,6 @@ def turn_slip(
 
     A slip direction chosen at a release can turn out wrong once coupled interfaces change;
     sticking it there (the ordinary event) would hold a slip of centimetres per second."""
-    if p[P_MODEL] == MODEL_B:
-        return turn_slip_b(ev, t, y, mode, p, dy, o, work, stick_velocity)
     evaluate(t, y, mode, p, dy, o, work)
     k, vel = _interface(ev, y, o)
     if mode[k] == 0 or mode[k] * vel >= 0.0 or abs(vel) <= stick_velocity:
@@ -165,22 +154,17 @@ def turn_slip(
 def apply_event(
     ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
     o: np.ndarray, work: np.ndarray, stick_velocity: float, stats: np.ndarray,
-    st_nrc: int, st_nac: int, st_t_rc: int, st_t_ac: int,
 ) -> None:
-    """Change the mode for event ``ev`` located at (t, y)."""
-    if p[P_MODEL] == MODEL_B:
-        apply_event_b(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_nrc, st_nac,
-                      st_t_rc, st_t_ac)
-        return
+    """Change the mode for event ``ev`` located at (t, y), counting contact onsets in ``stats``."""
     evaluate(t, y, mode, p, dy, o, work)
     if ev == EV_RADIAL:
         if mode[MD_RC] == 1:
             mode[MD_RC] = 0
         else:
             mode[MD_RC] = 1
-            stats[st_nrc] += 1.0
-            if stats[st_t_rc] < 0.0:
-                stats[st_t_rc] = t
+            stats[ST_NRC] += 1.0
+            if stats[ST_T_RC] < 0.0:
+                stats[ST_T_RC] = t
             dv = o[O_DV]
             if abs(dv) < stick_velocity:
                 _try_stick(MD_CYL, t, y, mode, p, dy, o, work, dv)
@@ -199,9 +183,9 @@ def apply_event(
                 mode[MD_AX] = _sign(vz) if vz != 0.0 else 1
         else:
             mode[MD_AC] = 1
-            stats[st_nac] += 1.0
-            if stats[st_t_ac] < 0.0:
-                stats[st_t_ac] = t
+            stats[ST_NAC] += 1.0
+            if stats[ST_T_AC] < 0.0:
+                stats[ST_T_AC] = t
             ve = o[O_VE]
             if abs(ve) < stick_velocity:
                 _try_stick(MD_FACE, t, y, mode, p, dy, o, work, ve)
@@ -229,9 +213,6 @@ def settle_modes(
     do that), and turns a slipping interface whose slip velocity clearly opposes its assumed
     direction (an interface that just became active again) to the actual direction.
     """
-    if p[P_MODEL] == MODEL_B:
-        settle_modes_b(t, y, mode, p, dy, o, work)
-        return
     settled_other = False
     for _ in range(8):
         evaluate(t, y, mode, p, dy, o, work)
@@ -284,9 +265,6 @@ def contact_event_rates(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.n
     function inside the step, which finds a grazing double crossing (model.md §8.2).
     """
     gd[:] = 0.0
-    if p[P_MODEL] == MODEL_B:
-        contact_event_rates_b(y, mode, p, gd)
-        return
     rdot = polar_kinematics(y[S_X], y[S_Y], y[S_VX], y[S_VY])[3]
     gd[EV_RADIAL] = rdot if mode[MD_RC] == 1 else -rdot
     gd[EV_AXIAL] = -y[S_VZ] if mode[MD_AC] == 1 else y[S_VZ]
@@ -297,8 +275,5 @@ def contact_event_scales(p: np.ndarray, scale: np.ndarray) -> None:
     """The length each contact event function is measured against (clearance, axial gap); 0 for
     the events that are not contacts."""
     scale[:] = 0.0
-    if p[P_MODEL] == MODEL_B:
-        contact_event_scales_b(p, scale)
-        return
     scale[EV_RADIAL] = p[P_CLEAR]
     scale[EV_AXIAL] = p[P_GAP_A]

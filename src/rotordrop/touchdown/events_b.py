@@ -72,9 +72,9 @@ from .layout_b import (
 )
 from .physics import polar_kinematics
 from .rhs_b import ab_point, evaluate_b
+from .stick import ZERO_SLIP
 
 N_IFACE = 6
-ZERO_SLIP = 1e-6  # a slip velocity below this (m/s, rad/s) is zero for choosing a direction
 IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L, IF_AX = range(N_IFACE)
 
 
@@ -180,8 +180,8 @@ def _contact_onset(i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndar
 def apply_event_b(
     ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
     o: np.ndarray, work: np.ndarray, stick_velocity: float, stats: np.ndarray,
-    st_nrc: int, st_nac: int, st_t_rc: int, st_t_ac: int,
 ) -> None:
+    """Change the mode for event ``ev`` located at (t, y), counting contact onsets in ``stats``."""
     evaluate_b(t, y, mode, p, dy, o, work)
     vz = y[B_VZ]
     if ev == EV_RADIAL or ev == EV_RADIAL_L:
@@ -285,7 +285,9 @@ def turn_slip_b(
 
 @njit(cache=True, error_model="numpy")
 def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.ndarray) -> None:
-    """Model B's contact event rates: ṙ at each AB point, −ż at the end face, signed as g."""
+    """Model B's contact event rates: ṙ at each AB point, −ż at the end face, signed as g (0 for
+    the other events)."""
+    gd[:] = 0.0
     for ev, slot, h, on in ((EV_RADIAL, MB_RC, p[PB_H_U], True),
                             (EV_RADIAL_L, MB_RC_L, p[PB_H_L], p[PB_LOWER_ON] == 1.0)):
         if not on:
@@ -298,6 +300,8 @@ def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np
 
 @njit(cache=True, error_model="numpy")
 def contact_event_scales_b(p: np.ndarray, scale: np.ndarray) -> None:
+    """Clearances and the axial gap of model B's contact events; 0 for the others."""
+    scale[:] = 0.0
     scale[EV_RADIAL] = p[PB_CLEAR]
     scale[EV_AXIAL] = p[PB_GAP_A]
     if p[PB_LOWER_ON] == 1.0:

@@ -12,6 +12,67 @@ from here.
 
 from __future__ import annotations
 
+# The solver's own tables, used with these throughout the touchdown package.
+from ..solver.layout import (  # noqa: F401
+    CS_COUNT,
+    CS_LAST_ROW,
+    CS_ON,
+    CS_OPEN,
+    CS_PEAK,
+    CS_QMAX,
+    CS_T_PEAK,
+    LG_CH,
+    LG_OFF,
+    LG_ON,
+    LG_PEAK,
+    LG_QMAX,
+    LG_T_PEAK,
+    N_CSTATE,
+    N_LOG,
+    N_PTR,
+    N_SOLVER,
+    N_SOLVER_STAT,
+    PTR_BASE,
+    PTR_LOG_BASE,
+    PTR_LOG_NEXT,
+    PTR_NEXT,
+    PTR_RESERVE,
+    PTR_TOTAL,
+    SOLVER_STAT_FIELDS,
+    ST_ACC,
+    ST_EVENTS,
+    ST_FN_MAX,
+    ST_GRAZING,
+    ST_PEAKS,
+    ST_PEAKS_LOST,
+    ST_REJ,
+    ST_REPAIRS,
+    ST_RHS,
+    ST_SLIP_REPAIRS,
+    ST_STATUS,
+    ST_T_CONTACT,
+    ST_T_INVALID,
+    STATUS_FORCE,
+    STATUS_INVALID,
+    STATUS_MAX_STEPS,
+    STATUS_NAN,
+    STATUS_OUTPUT,
+    STATUS_RUNNING,
+    STATUS_UNDERFLOW,
+    SV_F_STOP,
+    SV_FRAC,
+    SV_HMAX_CONTACT,
+    SV_HMAX_FREE,
+    SV_HMIN,
+    SV_MAX_STEPS,
+    SV_N_ERR,
+    SV_OUT_DT,
+    SV_RTOL,
+    SV_STOP_INVALID,
+    SV_VSTICK,
+    log_room,
+)
+
 STATE_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("x", "m", "AB-plane rotor position, x"),
     ("y", "m", "AB-plane rotor position, y"),
@@ -38,18 +99,9 @@ N_ERR = 10  # x … inner_ring_speed are error-controlled; the rest are quadratu
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_TH, S_OM, S_BE, S_BD = range(10)
 S_AL, S_ECYL, S_EAX, S_EFACE, S_ERING, S_EDAMP, S_WU, S_WEL = range(10, 18)
 
-# The first three entries are shared by every model's parameter table (the integrator reads
-# them without knowing the model).
-COMMON_PARAM_FIELDS: tuple[tuple[str, str, str], ...] = (
-    ("MODEL", "1", "0: model A, 1: model B"),
-    ("F_STOP", "N", "normal force that stops the run (inf: none)"),
-    ("STOP_INVALID", "1", "1: stop when the bearing model leaves its range"),
-)
-P_MODEL, P_F_STOP, P_STOP_INVALID = range(3)
-MODEL_A, MODEL_B = 0.0, 1.0
-
+# The physics only: which model a vector belongs to is the kernel's type (rotordrop.models),
+# and the stop rules are the solver's (solver.layout.SV_*).
 PARAM_FIELDS: tuple[tuple[str, str, str], ...] = (
-    *COMMON_PARAM_FIELDS,
     ("M_E", "kg", "effective lateral mass at the AB point, J_d / l^2"),
     ("GYRO", "kg m2 m-2", "gyroscopic coefficient J_p / l^2"),
     ("MASS", "kg", "rotor mass m"),
@@ -79,7 +131,7 @@ N_PARAM_BASE = len(PARAM_FIELDS)
     P_M_E, P_GYRO, P_MASS, P_JP, P_R_J, P_R_I, P_R_E, P_CLEAR, P_GAP_A, P_U, P_U_PHASE,
     P_GRAV, P_MU, P_MU_S, P_C_D, P_CTF, P_J_IR, P_BREAKAWAY, P_FACE_LATERAL, P_AXIAL_LITERAL,
     P_PAIR, P_HYST, P_TAU_B,
-) = range(3, N_PARAM_BASE)
+) = range(N_PARAM_BASE)
 P_ROW = N_PARAM_BASE  # offset of the bearing row block (bearing.layout)
 
 MODE_FIELDS: tuple[tuple[str, str, str], ...] = (
@@ -169,63 +221,26 @@ EVENT_NAMES = ("radial_contact", "axial_contact", "cylinder_stick_slip", "face_s
                "ring_stick_slip", "axial_stick_slip", "radial_contact_lower",
                "cylinder_stick_slip_lower", "ring_stick_slip_lower")
 
-STAT_FIELDS: tuple[tuple[str, str], ...] = (
-    ("n_steps_accepted", "accepted steps"),
-    ("n_steps_rejected", "rejected steps"),
-    ("n_rhs_evaluations", "right-hand-side evaluations"),
-    ("n_events", "located events"),
+# The touchdown models' statistics follow the solver's (contact onsets and first times, and
+# the first time out of each bearing model's range, which the integrator records through the
+# wiring's validity pairs).
+MODEL_STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_radial_contacts", "radial contact onsets"),
     ("n_axial_contacts", "end-face contact onsets"),
     ("first_radial_contact_s", "time of the first radial contact"),
     ("first_axial_contact_s", "time of the first end-face contact"),
-    ("invalid_time_s", "time spent outside the bearing model's range"),
-    ("contact_time_s", "time spent in radial contact"),
-    ("status", "0 running, 1 max_steps, 2 step underflow, 3 NaN, 4 force limit, 5 invalid, "
-               "6 output buffer overrun"),
-    ("max_normal_force_N", "largest normal force at any accepted step"),
     ("n_radial_contacts_lower", "lower AB: radial contact onsets (model B)"),
     ("first_radial_contact_lower_s", "lower AB: time of the first radial contact (model B)"),
     ("first_out_of_validity_s", "first step end outside the bearing model's range (AB / upper AB)"),
     ("first_out_of_validity_lower_s", "lower AB: first step end outside its model's range"),
-    ("n_contact_repairs", "contact flags set from the geometry after a step (a missed crossing)"),
-    ("n_grazing_contacts", "contact changes found inside a step whose ends agree (grazing)"),
-    ("n_peaks_located", "peaks of the peak-hold channels located on the dense output"),
-    ("n_slip_repairs", "friction interfaces switched after slipping against their direction"),
-    ("n_peaks_lost", "located peaks that fell before the output still held (must stay 0)"),
 )
+STAT_FIELDS: tuple[tuple[str, str], ...] = SOLVER_STAT_FIELDS + MODEL_STAT_FIELDS
 N_STAT = len(STAT_FIELDS)
 (
-    ST_ACC, ST_REJ, ST_RHS, ST_EVENTS, ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_T_INVALID,
-    ST_T_CONTACT, ST_STATUS, ST_FN_MAX, ST_NRC_L, ST_T_RC_L, ST_T_INV, ST_T_INV_L, ST_REPAIRS,
-    ST_GRAZING, ST_PEAKS, ST_SLIP_REPAIRS, ST_PEAKS_LOST,
-) = range(N_STAT)
+    ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_NRC_L, ST_T_RC_L, ST_T_INV, ST_T_INV_L,
+) = range(N_SOLVER_STAT, N_STAT)
 
-(
-    STATUS_RUNNING, STATUS_MAX_STEPS, STATUS_UNDERFLOW, STATUS_NAN, STATUS_FORCE, STATUS_INVALID,
-    STATUS_OUTPUT,
-) = range(7)
-
-SOLVER_FIELDS: tuple[str, ...] = (
-    "rtol", "h_max_free", "h_max_contact", "contact_fraction", "h_min", "max_steps",
-    "output_dt", "stick_velocity",
-    # The mode slots of the contact flags the contact log follows (radial, axial, lower
-    # radial; -1: the model has none).
-    "slot_radial", "slot_axial", "slot_radial_lower",
-)
-N_SOLVER = len(SOLVER_FIELDS)
 N_WORK = 128  # scratch space of the right-hand sides (stick systems, per-bearing data)
-(
-    SV_RTOL, SV_HMAX_FREE, SV_HMAX_CONTACT, SV_FRAC, SV_HMIN, SV_MAX_STEPS, SV_OUT_DT, SV_VSTICK,
-    SV_SLOT_RC, SV_SLOT_AC, SV_SLOT_RC_L,
-) = range(N_SOLVER)
-
-# The output buffers are bounded: the kernel writes samples into a buffer of fixed rows and
-# returns to the driver, which moves the finished rows to the run's sink, before it is full.
-# ``ptr`` holds the global index of the next sample, the global index of buffer row 0, the
-# run's planned number of samples, the rows kept free for one step, and the same for the
-# contact log.
-N_PTR = 6
-PTR_NEXT, PTR_BASE, PTR_TOTAL, PTR_RESERVE, PTR_LOG_NEXT, PTR_LOG_BASE = range(N_PTR)
 
 # The contact log: one row per contact (radial, end face, lower radial) with its onset, end and
 # peaks, located on the dense output like the peak-hold channels, so that a run at a low
@@ -240,15 +255,8 @@ LOG_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("contact_peak_time", "s", "time of the largest contact force"),
     ("contact_peak_ball_load", "N", "largest ball load Q_max in the contact"),
 )
-N_LOG = len(LOG_FIELDS)
-# Log rows one step can write: per channel, an end, a zero-length contact and a beginning.
-LOG_ROOM = 2 * N_CHANNEL + 2
-LG_CH, LG_ON, LG_OFF, LG_PEAK, LG_T_PEAK, LG_QMAX = range(N_LOG)
-# Per channel while the run goes: open flag, onset, peak force, its time, peak ball load, and
-# the log row of the channel's last closed contact (a peak located just behind a contact's end
-# still belongs to it).
-N_CSTATE = 7
-CS_OPEN, CS_ON, CS_PEAK, CS_T_PEAK, CS_QMAX, CS_LAST_ROW, CS_COUNT = range(N_CSTATE)
+assert len(LOG_FIELDS) == N_LOG  # the solver's log columns, named here
+LOG_ROOM = log_room(N_CHANNEL)
 # The contact force of each channel, and its ball load, among the peak channels.
 CHANNEL_FORCE_OBS = (O_FN, O_FZ, O_FN_L)
 CHANNEL_BALL_OBS = (O_QMAX, O_QMAX, O_QMAX_L)

@@ -5,14 +5,11 @@ rates, axial z, spin θ, one inner-ring angle per AB, one whirl angle per AB, an
 accumulators (sums over both bearings). The AB points sit at signed heights h above the centre
 of mass (upper +l_u, lower −l_l): x_k = x0 + h_k ψy, y_k = y0 − h_k ψx (model.md Eq. 1.1).
 
-Parameters start with the entries every model shares (``layout.COMMON_PARAM_FIELDS``);
-observables and events share model A's index space (the upper AB in A's slots, the lower AB in
+Observables and events share model A's index space (the upper AB in A's slots, the lower AB in
 the ``*_lower`` slots), so the integrator, the peak channels and the run files need no branch.
 """
 
 from __future__ import annotations
-
-from .layout import COMMON_PARAM_FIELDS
 
 STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("x0", "m", "centre-of-mass position, x"),
@@ -49,7 +46,6 @@ N_ERR_B = 16  # x0 … inner_ring_speed_lower are error-controlled; the rest are
 ) = range(N_STATE_B)
 
 PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
-    *COMMON_PARAM_FIELDS,
     ("MASS", "kg", "rotor mass m"),
     ("JD", "kg m2", "transverse inertia J_d about the centre of mass"),
     ("JP", "kg m2", "polar inertia J_p"),
@@ -98,7 +94,7 @@ N_PARAM_BASE_B = len(PARAM_FIELDS_B)
     PB_C_D, PB_C_D_L, PB_CTF, PB_CTF_L,
     PB_J_IR, PB_J_IR_L, PB_BREAKAWAY, PB_BREAKAWAY_L, PB_AXIAL_LITERAL, PB_PAIR, PB_PAIR_L,
     PB_HYST, PB_TAU_B,
-) = range(3, N_PARAM_BASE_B)
+) = range(N_PARAM_BASE_B)
 PB_ROW = N_PARAM_BASE_B  # upper AB bearing row block; the lower one follows it
 
 MODE_FIELDS_B: tuple[tuple[str, str, str], ...] = (

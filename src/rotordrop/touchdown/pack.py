@@ -6,6 +6,7 @@ import numpy as np
 
 from ..bearing.layout import ROW_SIZE
 from ..config import Config
+from ..models import canonical_name
 from . import layout as L
 from . import layout_b as LB
 
@@ -20,7 +21,6 @@ def pack_parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     r = cfg.rotor
     ab = cfg.auxiliary_bearing
     p = np.zeros(L.N_PARAM_BASE + ROW_SIZE)
-    p[L.P_MODEL] = L.MODEL_A
     l2 = r.bearing_distance_m**2
     p[L.P_M_E] = r.transverse_inertia_kg_m2 / l2
     p[L.P_GYRO] = r.polar_inertia_kg_m2 / l2
@@ -45,8 +45,6 @@ def pack_parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     p[L.P_PAIR] = 1.0 if ab.arrangement == "duplex_db" else 0.0
     p[L.P_HYST] = cfg.solver.stick_hysteresis
     p[L.P_TAU_B] = cfg.solver.baumgarte_time_s
-    p[L.P_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
-    p[L.P_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
     if with_bearings:
         p[L.P_ROW : L.P_ROW + ROW_SIZE] = ab.row.kernel_params
     return p
@@ -72,9 +70,6 @@ def pack_parameters_b(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     low = lower_bearing_values(cfg)
     lab = low["bearing"]
     p = np.zeros(LB.N_PARAM_BASE_B + 2 * ROW_SIZE)
-    p[L.P_MODEL] = L.MODEL_B
-    p[L.P_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
-    p[L.P_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
     p[LB.PB_MASS] = r.mass_kg
     p[LB.PB_JD] = r.transverse_inertia_kg_m2
     p[LB.PB_JP] = r.polar_inertia_kg_m2
@@ -179,7 +174,7 @@ def initial_contact_problems(cfg: Config) -> list[tuple[str, object, str]]:
     if s.allow_initial_contact:
         return []
     mode = initial_mode(initial_state(cfg), pack_parameters(cfg, with_bearings=False),
-                        s.inner_ring_speed_rad_s)
+                        s.inner_ring_speed_rad_s, cfg.model)
     flags = dict(zip([name for name, _, _ in mode_fields(cfg)], mode, strict=True))
     hint = "; set initial_state.allow_initial_contact = true to start in contact on purpose"
     out: list[tuple[str, object, str]] = []
@@ -257,6 +252,7 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
 
 
 def solver_vector(cfg: Config) -> np.ndarray:
+    """The solver's settings and stop rules (``solver.layout.SV_*``)."""
     sv = cfg.solver
     v = np.zeros(L.N_SOLVER)
     v[L.SV_RTOL] = sv.rtol
@@ -267,16 +263,16 @@ def solver_vector(cfg: Config) -> np.ndarray:
     v[L.SV_MAX_STEPS] = float(sv.max_steps)
     v[L.SV_OUT_DT] = 1.0 / sv.output_rate_hz
     v[L.SV_VSTICK] = sv.stick_velocity_m_s
-    slots = [name for name, _, _ in mode_fields(cfg)]
-    for k, flag in ((L.SV_SLOT_RC, "radial_contact"), (L.SV_SLOT_AC, "axial_contact"),
-                    (L.SV_SLOT_RC_L, "radial_contact_lower")):
-        v[k] = float(slots.index(flag)) if flag in slots else -1.0
+    v[L.SV_N_ERR] = float(n_error_states(cfg))
+    v[L.SV_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
+    v[L.SV_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
     return v
 
 
-def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.ndarray:
+def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float,
+                 model: str = "A") -> np.ndarray:
     """Contact flags from geometry; ring stuck if at rest, else rotating its way."""
-    if p[L.P_MODEL] == L.MODEL_B:
+    if canonical_name(model) == "rigid_5dof":
         return _initial_mode_b(y, p, inner_ring_speed)
     mode = np.zeros(L.N_MODE, dtype=np.int64)
     r = float(np.hypot(y[L.S_X], y[L.S_Y]))

@@ -23,7 +23,6 @@ from .layout import (
     MD_FACE,
     MD_RC,
     MD_RING,
-    MODEL_B,
     O_AD,
     O_DA,
     O_DR,
@@ -64,7 +63,6 @@ from .layout import (
     P_JP,
     P_M_E,
     P_MASS,
-    P_MODEL,
     P_MU,
     P_MU_S,
     P_PAIR,
@@ -104,7 +102,6 @@ from .physics import (
     sopanen_damped_force,
     unbalance_force,
 )
-from .rhs_b import evaluate_b
 from .stick import solve_stick
 
 
@@ -113,14 +110,7 @@ def evaluate(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray,
 ) -> None:
-    """State derivative ``dy`` and observables ``o`` of model A at (t, y) in ``mode``.
-
-    The integrator calls this function for every model; a model-B parameter vector is handed
-    to model B's kernel here (one branch, so model A keeps a single call level).
-    """
-    if p[P_MODEL] == MODEL_B:
-        evaluate_b(t, y, mode, p, dy, o, work)
-        return
+    """State derivative ``dy`` and observables ``o`` of model A at (t, y) in ``mode``."""
     x = y[S_X]
     yy = y[S_Y]
     vx = y[S_VX]

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+ZERO_SLIP = 1e-6  # a slip velocity below this (m/s, rad/s) is zero for choosing a direction
+
 
 @njit(cache=True, error_model="numpy")
 def solve_stick(

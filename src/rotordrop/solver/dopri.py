@@ -1,0 +1,94 @@
+"""Dormand & Prince (1980) RK5(4)7M: one step, its error estimate and Shampine's (1986)
+continuous extension (the paper's "RK4(5)", as in MATLAB ``ode45`` and SciPy ``RK45``)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .contract import rhs
+
+# Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
+# weights b − b̂.
+DP_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+DP_A = np.array([
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+    [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+    [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+    [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+    [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+])
+DP_B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
+DP_E = np.array([-71 / 57600, 0.0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40])
+# Shampine (1986) continuous extension: y(t + θh) = y + h Σ_i K_i Σ_j P_ij θ^(j+1).
+DP_P = np.array([
+    [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
+    [0.0, 0.0, 0.0, 0.0],
+    [0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
+    [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
+    [0.0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632],
+    [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+    [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+])
+
+
+@njit(cache=True, error_model="numpy")
+def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.ndarray) -> None:
+    """Shampine's interpolant at t0 + θh into ``out``."""
+    t1 = theta
+    t2 = theta * theta
+    t3 = t2 * theta
+    t4 = t3 * theta
+    n = y0.size
+    for i in range(n):
+        s = 0.0
+        for k in range(7):
+            q = DP_P[k, 0] * t1 + DP_P[k, 1] * t2 + DP_P[k, 2] * t3 + DP_P[k, 3] * t4
+            if q != 0.0:
+                s += K[k, i] * q
+        out[i] = y0[i] + h * s
+
+
+@njit(cache=True, error_model="numpy")
+def rk_step(
+    model, t: float, y: np.ndarray, f: np.ndarray, h: float, mode: np.ndarray, p: np.ndarray,
+    K: np.ndarray, ytmp: np.ndarray, ynew: np.ndarray, o: np.ndarray, work: np.ndarray,
+) -> None:
+    """One DP5 step: stages in K (K[0] = f), the fifth-order solution in ``ynew``.
+
+    The last stage is evaluated at (t + h, ynew), so ``K[6]`` is the FSAL derivative and ``o``
+    holds the observables at the new point.
+    """
+    n = y.size
+    K[0, :] = f
+    for s in range(1, 7):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                a = DP_A[s, j]
+                if a != 0.0:
+                    acc += a * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        if s == 6:
+            ynew[:] = ytmp
+        rhs(model, t + DP_C[s] * h, ytmp, mode, p, K[s], o, work)
+
+
+@njit(cache=True, error_model="numpy")
+def error_norm(
+    K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: np.ndarray, rtol: float,
+    n_err: int,
+) -> float:
+    """RMS norm of the embedded error estimate over the error-controlled states."""
+    acc = 0.0
+    for i in range(n_err):
+        e = 0.0
+        for k in range(7):
+            if DP_E[k] != 0.0:
+                e += DP_E[k] * K[k, i]
+        e *= h
+        sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+        acc += (e / sc) ** 2
+    return np.sqrt(acc / n_err)

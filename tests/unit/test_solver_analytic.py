@@ -1,0 +1,93 @@
+"""The generic integrator on problems with known solutions: the order of the method, the
+dense output between steps, and event times (SciPy's and diffrax's own tests check the same)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotordrop.models import canonical_name, get_model
+from rotordrop.solver.contract import ModelTag, bind
+from rotordrop.solver.layout import ST_ACC, ST_EVENTS, ST_REJ
+from rotordrop.solver.run import solve
+
+from . import analytic_models as am
+
+OMEGA = 2.0 * np.pi
+G, E, Z0 = 9.81, 0.8, 1.0
+
+
+def _oscillator(h: float, t_end: float = 1.0, dt_out: float = 0.01):
+    # A tolerance this loose accepts every step at the cap: the steps are h, as for a fixed-step
+    # method, and the error is the method's own.
+    return solve(am.OSCILLATOR, am.WIRING, [1.0, 0.0], [0], np.array([OMEGA]), t_end,
+                 n_obs=am.N_OBS, n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e3, atol=1e3,
+                 h_max=h, first_step=h, dt_out=dt_out)
+
+
+def test_global_error_is_fifth_order():
+    hs = (0.05, 0.025, 0.0125)
+    err = []
+    for h in hs:
+        s = _oscillator(h)
+        assert s.stats[ST_REJ] == 0
+        assert s.stats[ST_ACC] == pytest.approx(1.0 / h, abs=1)
+        err.append(abs(s.y_end[0] - np.cos(OMEGA)) + abs(s.y_end[1] + OMEGA * np.sin(OMEGA)) / OMEGA)
+    orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
+    assert np.all((orders > 4.7) & (orders < 5.4)), orders
+
+
+def test_dense_output_between_steps():
+    # Samples every 0.01 s fall inside steps of 0.05 s: they come from the continuous extension,
+    # whose error is of the same order as the step's (fourth-order interpolant, O(h^5) local).
+    e = []
+    for h in (0.05, 0.025):
+        s = _oscillator(h)
+        e.append(np.max(np.abs(s.y[:, 0] - np.cos(OMEGA * s.t))))
+    assert e[0] < 1e-5
+    assert e[0] / e[1] > 2**4
+
+
+def _ball(t_end: float):
+    return solve(am.BALL, am.WIRING, [Z0, 0.0], [0], np.array([G, E]), t_end, n_obs=am.N_OBS,
+                 n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e-10, atol=1e-12, h_max=0.01,
+                 dt_out=1e-3)
+
+
+def test_bouncing_ball_event_times():
+    s = _ball(3.0)
+    exact = am.bounce_times(Z0, G, E, 200)
+    n = int(s.stats[am.ST_BOUNCES])
+    assert n == int(np.sum(exact < 3.0))  # every impact found, none twice
+    assert s.stats[ST_EVENTS] == n
+    got = s.stats[am.ST_BOUNCES + 1 : am.ST_BOUNCES + 1 + min(n, am.N_BOUNCE_TIMES)]
+    assert np.max(np.abs(got - exact[: got.size])) < 1e-12
+
+
+def test_dense_output_is_exact_for_free_flight():
+    # Between impacts the height is a parabola, which the fifth-order step and its fourth-order
+    # continuous extension reproduce to rounding.
+    s = _ball(1.5)
+    t_imp = am.bounce_times(Z0, G, E, 20)
+    k = np.searchsorted(t_imp, s.t, side="right")  # impacts before each sample
+    t0 = np.where(k == 0, 0.0, t_imp[np.maximum(k - 1, 0)])
+    v0 = np.where(k == 0, 0.0, E**k * G * t_imp[0])
+    z0 = np.where(k == 0, Z0, 0.0)
+    z = z0 + v0 * (s.t - t0) - 0.5 * G * (s.t - t0) ** 2
+    assert np.max(np.abs(s.y[:, 0] - z)) < 1e-12
+
+
+def test_registry_names_and_aliases():
+    assert canonical_name("A") == "rigid_3dof"
+    assert canonical_name("B") == "rigid_5dof"
+    assert get_model("A") is get_model("rigid_3dof")
+    assert get_model("rigid_5dof").wiring.valid_obs.size == 2
+    with pytest.raises(ValueError, match=r"unknown model 'C'.*rigid_3dof"):
+        canonical_name("C")
+
+
+def test_bind_needs_the_whole_contract():
+    with pytest.raises(TypeError, match=r"missing.*settle"):
+        bind(ModelTag("incomplete"), rhs=am.ball_rhs, events=am.ball_events,
+             event_rates=am.no_rates, event_scales=am.no_scales, apply_event=am.ball_bounce,
+             turn_slip=am.no_turn)
