@@ -333,9 +333,16 @@ class Config(_Section):
         default=None, max_length=200, description="the case's name in titles and reports; None: "
         "the case file's name, else the parameter set")
     model: Literal["A", "B"] = Field(
-        default="A", description="A: 3-DOF rotor tilting about G (the paper); B: the free 5-DOF "
-        "rotor with upper and lower ABs",
+        default="A", description="A (registry name rigid_3dof): 3-DOF rotor tilting about G (the "
+        "paper); B (rigid_5dof): the free 5-DOF rotor with upper and lower ABs",
     )
+
+    @field_validator("model", mode="before")
+    @classmethod
+    def _registry_name(cls, v):
+        # The registry names of rotordrop.models are accepted and stored as the paper's letters,
+        # so that a case's hash does not depend on which name it was given by.
+        return {"rigid_3dof": "A", "rigid_5dof": "B"}.get(v, v)
     gravity_m_s2: float = Field(default=9.81, ge=0.0)
     rotor: RotorConfig
     auxiliary_bearing: AuxiliaryBearingConfig

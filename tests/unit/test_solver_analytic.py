@@ -91,3 +91,14 @@ def test_bind_needs_the_whole_contract():
         bind(ModelTag("incomplete"), rhs=am.ball_rhs, events=am.ball_events,
              event_rates=am.no_rates, event_scales=am.no_scales, apply_event=am.ball_bounce,
              turn_slip=am.no_turn)
+
+
+def test_case_files_take_the_registry_names():
+    import rotordrop as rd
+    from rotordrop.sweep.spec import case_id_of
+
+    base = rd.load_preset("sun2021")
+    by_name = base.with_overrides({"model": "rigid_5dof"})
+    by_letter = base.with_overrides({"model": "B"})
+    assert by_name.model == "B"
+    assert case_id_of(by_name) == case_id_of(by_letter)  # the name given does not change the hash

@@ -28,8 +28,9 @@ from .layout import (
 
 
 @njit(cache=True, error_model="numpy")
-def log_peak(ch: int, t_pk: float, v: float, ball: bool, ptr: np.ndarray, clog: np.ndarray,
-              cstate: np.ndarray) -> None:
+def log_peak(
+    ch: int, t_pk: float, v: float, ball: bool, ptr: np.ndarray, clog: np.ndarray, cstate: np.ndarray
+) -> None:
     """A value of channel ``ch`` at t_pk into its open contact, or into its last closed one if
     it falls inside that contact (a peak found just behind the step that ended it)."""
     if cstate[ch, CS_OPEN] == 1.0 and t_pk >= cstate[ch, CS_ON]:
@@ -51,23 +52,36 @@ def log_peak(ch: int, t_pk: float, v: float, ball: bool, ptr: np.ndarray, clog: 
 
 
 @njit(cache=True, error_model="numpy")
-def log_contacts(w, t: float, mode: np.ndarray, o: np.ndarray, extra: np.ndarray, ptr: np.ndarray,
-                 clog: np.ndarray, cstate: np.ndarray, stats: np.ndarray) -> None:
+def log_contacts(
+    ch_slot: np.ndarray,
+    ch_force: np.ndarray,
+    ch_secondary: np.ndarray,
+    ch_onset: np.ndarray,
+    peak_obs: np.ndarray,
+    t: float,
+    mode: np.ndarray,
+    o: np.ndarray,
+    extra: np.ndarray,
+    ptr: np.ndarray,
+    clog: np.ndarray,
+    cstate: np.ndarray,
+    stats: np.ndarray,
+) -> None:
     """After a step: fold the step-end values (and ``extra``, the peak channels at an event in
     the step's own mode) into the open contacts, then open and close contacts whose flags
     changed."""
-    for ch in range(w.channel_slot.size):
-        slot = w.channel_slot[ch]
+    for ch in range(ch_slot.size):
+        slot = ch_slot[ch]
         if slot < 0:
             continue
-        f_now = abs(o[w.channel_force[ch]])
-        q_now = abs(o[w.channel_secondary[ch]])
+        f_now = abs(o[ch_force[ch]])
+        q_now = abs(o[ch_secondary[ch]])
         if cstate[ch, CS_OPEN] == 1.0:
-            for j in range(w.peak_obs.size):
-                if w.peak_obs[j] == w.channel_force[ch] and extra[j] > cstate[ch, CS_PEAK]:
+            for j in range(peak_obs.size):
+                if peak_obs[j] == ch_force[ch] and extra[j] > cstate[ch, CS_PEAK]:
                     cstate[ch, CS_PEAK] = extra[j]
                     cstate[ch, CS_T_PEAK] = t
-                elif w.peak_obs[j] == w.channel_secondary[ch]:
+                elif peak_obs[j] == ch_secondary[ch]:
                     cstate[ch, CS_QMAX] = max(cstate[ch, CS_QMAX], extra[j])
             if f_now > cstate[ch, CS_PEAK]:
                 cstate[ch, CS_PEAK] = f_now
@@ -75,12 +89,22 @@ def log_contacts(w, t: float, mode: np.ndarray, o: np.ndarray, extra: np.ndarray
             cstate[ch, CS_QMAX] = max(cstate[ch, CS_QMAX], q_now)
         on = mode[slot] == 1
         was_open = cstate[ch, CS_OPEN] == 1.0
-        onsets = int(stats[w.channel_onset_stat[ch]] - cstate[ch, CS_COUNT])
-        cstate[ch, CS_COUNT] = stats[w.channel_onset_stat[ch]]
+        onsets = int(stats[ch_onset[ch]] - cstate[ch, CS_COUNT])
+        cstate[ch, CS_COUNT] = stats[ch_onset[ch]]
         if was_open and (not on or onsets > 0):
             # Ended here (or ended and began again within the step).
-            if not log_row(ch, cstate[ch, CS_ON], t, cstate[ch, CS_PEAK], cstate[ch, CS_T_PEAK],
-                            cstate[ch, CS_QMAX], ptr, clog, cstate, stats):
+            if not log_row(
+                ch,
+                cstate[ch, CS_ON],
+                t,
+                cstate[ch, CS_PEAK],
+                cstate[ch, CS_T_PEAK],
+                cstate[ch, CS_QMAX],
+                ptr,
+                clog,
+                cstate,
+                stats,
+            ):
                 return
             cstate[ch, CS_OPEN] = 0.0
         opened = 1 if on and cstate[ch, CS_OPEN] == 0.0 else 0
@@ -97,8 +121,18 @@ def log_contacts(w, t: float, mode: np.ndarray, o: np.ndarray, extra: np.ndarray
 
 
 @njit(cache=True, error_model="numpy")
-def log_row(ch: int, t_on: float, t_off: float, peak: float, t_peak: float, qmax: float,
-             ptr: np.ndarray, clog: np.ndarray, cstate: np.ndarray, stats: np.ndarray) -> bool:
+def log_row(
+    ch: int,
+    t_on: float,
+    t_off: float,
+    peak: float,
+    t_peak: float,
+    qmax: float,
+    ptr: np.ndarray,
+    clog: np.ndarray,
+    cstate: np.ndarray,
+    stats: np.ndarray,
+) -> bool:
     """Append one contact to the log (False, and the run's status set, if it has no room)."""
     row = ptr[PTR_LOG_NEXT] - ptr[PTR_LOG_BASE]
     if row >= clog.shape[0]:

@@ -99,9 +99,17 @@ def wiring(*, reads, peak_obs, contact_events, channels, validity) -> Wiring:
 
     ch = np.asarray(channels, dtype=np.int64).reshape(-1, 4)
     va = np.asarray(validity, dtype=np.int64).reshape(-1, 2)
-    return Wiring(arr(reads), arr(peak_obs), arr(contact_events), ch[:, 0].copy(),
-                  ch[:, 1].copy(), ch[:, 2].copy(), ch[:, 3].copy(), va[:, 0].copy(),
-                  va[:, 1].copy())
+    return Wiring(
+        arr(reads),
+        arr(peak_obs),
+        arr(contact_events),
+        ch[:, 0].copy(),
+        ch[:, 1].copy(),
+        ch[:, 2].copy(),
+        ch[:, 3].copy(),
+        va[:, 0].copy(),
+        va[:, 1].copy(),
+    )
 
 
 def rhs(model, t, y, mode, p, dy, o, work):
@@ -151,39 +159,41 @@ def bind(tag: ModelTag, **functions) -> None:
     f_turn = functions["turn_slip"]
     f_settle = functions["settle"]
 
-    @overload(rhs, inline="always")
+    @overload(rhs)
     def _rhs(model, t, y, mode, p, dy, o, work):
         if model == T:
             return lambda model, t, y, mode, p, dy, o, work: f_rhs(t, y, mode, p, dy, o, work)
 
-    @overload(events, inline="always")
+    @overload(events)
     def _events(model, y, mode, p, o, g):
         if model == T:
             return lambda model, y, mode, p, o, g: f_events(y, mode, p, o, g)
 
-    @overload(event_rates, inline="always")
+    @overload(event_rates)
     def _rates(model, y, mode, p, gd):
         if model == T:
             return lambda model, y, mode, p, gd: f_rates(y, mode, p, gd)
 
-    @overload(event_scales, inline="always")
+    @overload(event_scales)
     def _scales(model, p, scale):
         if model == T:
             return lambda model, p, scale: f_scales(p, scale)
 
-    @overload(apply_event, inline="always")
+    @overload(apply_event)
     def _apply(model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
         if model == T:
-            return (lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats:
-                    f_apply(ev, t, y, mode, p, dy, o, work, stick_velocity, stats))
+            return lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats: f_apply(
+                ev, t, y, mode, p, dy, o, work, stick_velocity, stats
+            )
 
-    @overload(turn_slip, inline="always")
+    @overload(turn_slip)
     def _turn(model, ev, t, y, mode, p, dy, o, work, stick_velocity):
         if model == T:
-            return (lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity:
-                    f_turn(ev, t, y, mode, p, dy, o, work, stick_velocity))
+            return lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity: f_turn(
+                ev, t, y, mode, p, dy, o, work, stick_velocity
+            )
 
-    @overload(settle, inline="always")
+    @overload(settle)
     def _settle(model, t, y, mode, p, dy, o, work):
         if model == T:
             return lambda model, t, y, mode, p, dy, o, work: f_settle(t, y, mode, p, dy, o, work)

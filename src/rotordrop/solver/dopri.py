@@ -11,27 +11,31 @@ from .contract import rhs
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
 # weights b − b̂.
 DP_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
-DP_A = np.array([
-    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
-    [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
-    [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
-    [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
-    [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
-])
+DP_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
+)
 DP_B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
 DP_E = np.array([-71 / 57600, 0.0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40])
 # Shampine (1986) continuous extension: y(t + θh) = y + h Σ_i K_i Σ_j P_ij θ^(j+1).
-DP_P = np.array([
-    [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
-    [0.0, 0.0, 0.0, 0.0],
-    [0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
-    [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
-    [0.0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632],
-    [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
-    [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
-])
+DP_P = np.array(
+    [
+        [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
+        [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
+        [0.0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632],
+        [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+        [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+    ]
+)
 
 
 @njit(cache=True, error_model="numpy")
@@ -53,8 +57,18 @@ def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.n
 
 @njit(cache=True, error_model="numpy")
 def rk_step(
-    model, t: float, y: np.ndarray, f: np.ndarray, h: float, mode: np.ndarray, p: np.ndarray,
-    K: np.ndarray, ytmp: np.ndarray, ynew: np.ndarray, o: np.ndarray, work: np.ndarray,
+    model,
+    t: float,
+    y: np.ndarray,
+    f: np.ndarray,
+    h: float,
+    mode: np.ndarray,
+    p: np.ndarray,
+    K: np.ndarray,
+    ytmp: np.ndarray,
+    ynew: np.ndarray,
+    o: np.ndarray,
+    work: np.ndarray,
 ) -> None:
     """One DP5 step: stages in K (K[0] = f), the fifth-order solution in ``ynew``.
 
@@ -78,7 +92,12 @@ def rk_step(
 
 @njit(cache=True, error_model="numpy")
 def error_norm(
-    K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: np.ndarray, rtol: float,
+    K: np.ndarray,
+    h: float,
+    y: np.ndarray,
+    ynew: np.ndarray,
+    atol: np.ndarray,
+    rtol: float,
     n_err: int,
 ) -> float:
     """RMS norm of the embedded error estimate over the error-controlled states."""

@@ -142,10 +142,27 @@ class PeakMemory(NamedTuple):
 
 @njit(cache=True, error_model="numpy")
 def _write_outputs(
-    model, w, t0: float, t1: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
-    p: np.ndarray, out_y: np.ndarray, out_o: np.ndarray, out_mode: np.ndarray,
-    out_peak: np.ndarray, peak: np.ndarray, ptr: np.ndarray, dt_out: float,
-    ys: np.ndarray, dys: np.ndarray, os: np.ndarray, work: np.ndarray, stats: np.ndarray,
+    model,
+    peak_obs: np.ndarray,
+    t0: float,
+    t1: float,
+    h: float,
+    y: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    out_y: np.ndarray,
+    out_o: np.ndarray,
+    out_mode: np.ndarray,
+    out_peak: np.ndarray,
+    peak: np.ndarray,
+    ptr: np.ndarray,
+    dt_out: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
     include_end: bool,
 ) -> None:
     """Fill the output samples that fall in (t0, t1] (or [t0, t1) when not ``include_end``).
@@ -171,17 +188,28 @@ def _write_outputs(
         out_o[k, :] = os
         for j in range(mode.size):
             out_mode[k, j] = mode[j]
-        for j in range(w.peak_obs.size):
-            v = abs(os[w.peak_obs[j]])
+        for j in range(peak_obs.size):
+            v = abs(os[peak_obs[j]])
             out_peak[k, j] = max(peak[j], v)
             peak[j] = 0.0
         ptr[PTR_NEXT] += 1
 
 
 @njit(cache=True, error_model="numpy")
-def _switch(model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
-            o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
-            stats: np.ndarray) -> None:
+def _switch(
+    model,
+    ev: int,
+    t: float,
+    y: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    f: np.ndarray,
+    o_cur: np.ndarray,
+    g_cur: np.ndarray,
+    work: np.ndarray,
+    sv: np.ndarray,
+    stats: np.ndarray,
+) -> None:
     """Apply event ``ev`` at (t, y), then refresh the derivative, observables and events."""
     apply_event(model, ev, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats)
     rhs(model, t, y, mode, p, f, o_cur, work)
@@ -191,9 +219,20 @@ def _switch(model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.nda
 
 
 @njit(cache=True, error_model="numpy")
-def _repair_contacts(model, w, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
-                     o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
-                     stats: np.ndarray) -> None:
+def _repair_contacts(
+    model,
+    contact_events: np.ndarray,
+    t: float,
+    y: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    f: np.ndarray,
+    o_cur: np.ndarray,
+    g_cur: np.ndarray,
+    work: np.ndarray,
+    sv: np.ndarray,
+    stats: np.ndarray,
+) -> None:
     """Switch every contact flag that the geometry contradicts (its function below zero).
 
     The located events keep flags right; this catches what a crossing test cannot see (a
@@ -201,7 +240,7 @@ def _repair_contacts(model, w, t: float, y: np.ndarray, mode: np.ndarray, p: np.
     are counted and friction starts in the right state."""
     for _ in range(4):
         changed = False
-        for k in w.contact_events:
+        for k in contact_events:
             if g_cur[k] < 0.0:
                 _switch(model, k, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
                 stats[ST_REPAIRS] += 1.0
@@ -211,9 +250,21 @@ def _repair_contacts(model, w, t: float, y: np.ndarray, mode: np.ndarray, p: np.
 
 
 @njit(cache=True, error_model="numpy")
-def _repair_slips(model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
-                  o_cur: np.ndarray, g_cur: np.ndarray, g_start: np.ndarray, scale: np.ndarray,
-                  work: np.ndarray, sv: np.ndarray, stats: np.ndarray) -> None:
+def _repair_slips(
+    model,
+    t: float,
+    y: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    f: np.ndarray,
+    o_cur: np.ndarray,
+    g_cur: np.ndarray,
+    g_start: np.ndarray,
+    scale: np.ndarray,
+    work: np.ndarray,
+    sv: np.ndarray,
+    stats: np.ndarray,
+) -> None:
     """Apply the event of every friction interface whose function started a step at or below
     zero and went further below it: a slip running against its assumed direction, or a stick
     whose bound is exceeded, that no crossing can reveal any more (a slip direction chosen at a
@@ -233,8 +284,18 @@ def _repair_slips(model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarra
 
 @njit(cache=True, error_model="numpy")
 def integrate(
-    model, w: Wiring, t: float, t_return: float, t_final: float, st: State, p: np.ndarray,
-    atol: np.ndarray, sv: np.ndarray, stats: np.ndarray, out: Output, mem: PeakMemory,
+    model,
+    w: Wiring,
+    t: float,
+    t_return: float,
+    t_final: float,
+    st: State,
+    p: np.ndarray,
+    atol: np.ndarray,
+    sv: np.ndarray,
+    stats: np.ndarray,
+    out: Output,
+    mem: PeakMemory,
 ) -> float:
     """Advance (t, y, f, mode) in place until t ≥ ``t_return``; returns the time reached.
 
@@ -269,7 +330,14 @@ def integrate(
     i_in_contact = w.reads[R_IN_CONTACT]
     i_timed = w.reads[R_IN_TIMED_CONTACT]
     i_force = w.reads[R_FORCE]
-    room = 2 * w.channel_slot.size + 2  # layout.log_room
+    ch_slot = w.channel_slot
+    ch_force = w.channel_force
+    ch_secondary = w.channel_secondary
+    ch_onset = w.channel_onset_stat
+    contact_events = w.contact_events
+    valid_obs = w.valid_obs
+    valid_stat = w.valid_stat
+    room = 2 * ch_slot.size + 2  # layout.log_room
     n = y.size
     K = np.empty((7, n))
     ytmp = np.empty(n)
@@ -307,8 +375,9 @@ def integrate(
     while t < t_return and t < t_final:
         # Back to the driver, to empty the buffers, before one more step could overfill them.
         free = out_y.shape[0] - (ptr[PTR_NEXT] - ptr[PTR_BASE])
-        if ((free < ptr[PTR_RESERVE] and free <= ptr[PTR_TOTAL] - ptr[PTR_NEXT])
-                or clog.shape[0] - (ptr[PTR_LOG_NEXT] - ptr[PTR_LOG_BASE]) < room):
+        if (free < ptr[PTR_RESERVE] and free <= ptr[PTR_TOTAL] - ptr[PTR_NEXT]) or clog.shape[0] - (
+            ptr[PTR_LOG_NEXT] - ptr[PTR_LOG_BASE]
+        ) < room:
             break
         if stats[ST_ACC] + stats[ST_REJ] >= max_steps:
             stats[ST_STATUS] = STATUS_MAX_STEPS
@@ -358,8 +427,27 @@ def integrate(
             if not crossed and scale[k] > 0.0 and g_cur[k] == 0.0 and g_new[k] < 0.0:
                 crossed = True
             if crossed:
-                th, moved = locate_event(model, w, k, t, h, y, K, mode, p, g_cur[k], g_new[k], 1.0,
-                                         ys, dys, os, gs, work, stats, v_loc)
+                th, moved = locate_event(
+                    model,
+                    peak_obs,
+                    k,
+                    t,
+                    h,
+                    y,
+                    K,
+                    mode,
+                    p,
+                    g_cur[k],
+                    g_new[k],
+                    1.0,
+                    ys,
+                    dys,
+                    os,
+                    gs,
+                    work,
+                    stats,
+                    v_loc,
+                )
                 if th < theta_first:
                     theta_first = th
                     first = k
@@ -371,11 +459,30 @@ def integrate(
                         for j in range(n_peak):
                             v_end[j] = abs(o_new[peak_obs[j]])
                     have_end = True
-            elif (scale[k] > 0.0 and g_cur[k] > 0.0 and g_new[k] > 0.0 and gd_cur[k] < 0.0
-                  and gd_new[k] > 0.0):
-                th, moved = grazing_crossing(model, w, k, t, h, y, K, mode, p, g_cur[k], g_new[k], gd_cur[k],
-                                     gd_new[k], GRAZING_MARGIN * scale[k], ys, dys, os, gs, work,
-                                     stats, v_loc)
+            elif scale[k] > 0.0 and g_cur[k] > 0.0 and g_new[k] > 0.0 and gd_cur[k] < 0.0 and gd_new[k] > 0.0:
+                th, moved = grazing_crossing(
+                    model,
+                    peak_obs,
+                    k,
+                    t,
+                    h,
+                    y,
+                    K,
+                    mode,
+                    p,
+                    g_cur[k],
+                    g_new[k],
+                    gd_cur[k],
+                    gd_new[k],
+                    GRAZING_MARGIN * scale[k],
+                    ys,
+                    dys,
+                    os,
+                    gs,
+                    work,
+                    stats,
+                    v_loc,
+                )
                 if th < theta_first:
                     theta_first = th
                     first = k
@@ -390,8 +497,30 @@ def integrate(
         if first >= 0:
             g_start[:] = g_cur
             t_ev = t + theta_first * h
-            _write_outputs(model, w, t, t_ev, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
-                           ptr, dt_out, ys, dys, os, work, stats, False)
+            _write_outputs(
+                model,
+                peak_obs,
+                t,
+                t_ev,
+                h,
+                y,
+                K,
+                mode,
+                p,
+                out_y,
+                out_o,
+                out_mode,
+                out_peak,
+                peak,
+                ptr,
+                dt_out,
+                ys,
+                dys,
+                os,
+                work,
+                stats,
+                False,
+            )
             # The channels at the event in the step's own mode end this step's peak record.
             dense_state(y, K, h, theta_first, ys)
             if not have_end:
@@ -399,12 +528,41 @@ def integrate(
                 stats[ST_RHS] += 1.0
                 for j in range(n_peak):
                     v_end[j] = abs(os[peak_obs[j]])
-            if peak_candidate(w, v_start, v_end, pk_s):
-                locate_peaks(model, w, t, h, theta_first, y, K, mode, p, v_start, v_end, pk_y, pk_K,
-                              pk_mode, pk_s, out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats,
-                              tq, vq, clog, cstate)
-            remember_step(w, t, h, theta_first, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode,
-                           pk_s)
+            if peak_candidate(n_peak, v_start, v_end, pk_s):
+                locate_peaks(
+                    model,
+                    peak_obs,
+                    i_force,
+                    ch_force,
+                    ch_secondary,
+                    t,
+                    h,
+                    theta_first,
+                    y,
+                    K,
+                    mode,
+                    p,
+                    v_start,
+                    v_end,
+                    pk_y,
+                    pk_K,
+                    pk_mode,
+                    pk_s,
+                    out_peak,
+                    peak,
+                    ptr,
+                    dt_out,
+                    yq,
+                    dyq,
+                    oq,
+                    work,
+                    stats,
+                    tq,
+                    vq,
+                    clog,
+                    cstate,
+                )
+            remember_step(n_peak, t, h, theta_first, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             K, pk_K = pk_K, K
             swapped = not swapped
             dt = t_ev - t
@@ -420,15 +578,67 @@ def integrate(
                     _switch(model, k, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             err_old = 1.0
         else:
-            _write_outputs(model, w, t, t + h, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
-                           ptr, dt_out, ys, dys, os, work, stats, True)
+            _write_outputs(
+                model,
+                peak_obs,
+                t,
+                t + h,
+                h,
+                y,
+                K,
+                mode,
+                p,
+                out_y,
+                out_o,
+                out_mode,
+                out_peak,
+                peak,
+                ptr,
+                dt_out,
+                ys,
+                dys,
+                os,
+                work,
+                stats,
+                True,
+            )
             for j in range(n_peak):
                 v_end[j] = abs(o_new[peak_obs[j]])
-            if peak_candidate(w, v_start, v_end, pk_s):
-                locate_peaks(model, w, t, h, 1.0, y, K, mode, p, v_start, v_end, pk_y, pk_K, pk_mode, pk_s,
-                              out_peak, peak, ptr, dt_out, yq, dyq, oq, work, stats, tq, vq, clog,
-                              cstate)
-            remember_step(w, t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
+            if peak_candidate(n_peak, v_start, v_end, pk_s):
+                locate_peaks(
+                    model,
+                    peak_obs,
+                    i_force,
+                    ch_force,
+                    ch_secondary,
+                    t,
+                    h,
+                    1.0,
+                    y,
+                    K,
+                    mode,
+                    p,
+                    v_start,
+                    v_end,
+                    pk_y,
+                    pk_K,
+                    pk_mode,
+                    pk_s,
+                    out_peak,
+                    peak,
+                    ptr,
+                    dt_out,
+                    yq,
+                    dyq,
+                    oq,
+                    work,
+                    stats,
+                    tq,
+                    vq,
+                    clog,
+                    cstate,
+                )
+            remember_step(n_peak, t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             f[:] = K[6]
             K, pk_K = pk_K, K  # this step's stages are now the remembered ones
             swapped = not swapped
@@ -455,17 +665,31 @@ def integrate(
                 h *= fac
             err_old = max(err, 1e-4)
         penetrating = False
-        for k in w.contact_events:
+        for k in contact_events:
             if g_cur[k] < 0.0:
                 penetrating = True
         if first >= 0 or drift or penetrating:
-            _repair_contacts(model, w, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
+            _repair_contacts(model, contact_events, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             event_rates(model, y, mode, p, gd_cur)
         else:
             gd_cur[:] = gd_new
         rejected_last = False
 
-        log_contacts(w, t, mode, o_cur, v_end, ptr, clog, cstate, stats)
+        log_contacts(
+            ch_slot,
+            ch_force,
+            ch_secondary,
+            ch_onset,
+            peak_obs,
+            t,
+            mode,
+            o_cur,
+            v_end,
+            ptr,
+            clog,
+            cstate,
+            stats,
+        )
 
         # Run-time bookkeeping and stop rules.
         for j in range(n_peak):
@@ -475,11 +699,11 @@ def integrate(
         if o_cur[i_force] > stats[ST_FN_MAX]:
             stats[ST_FN_MAX] = o_cur[i_force]
         invalid = False
-        for i in range(w.valid_obs.size):
-            if o_cur[w.valid_obs[i]] == 0.0:
+        for i in range(valid_obs.size):
+            if o_cur[valid_obs[i]] == 0.0:
                 invalid = True
-                if stats[w.valid_stat[i]] < 0.0:
-                    stats[w.valid_stat[i]] = t
+                if stats[valid_stat[i]] < 0.0:
+                    stats[valid_stat[i]] = t
         if invalid:
             stats[ST_T_INVALID] += dt
             if sv[SV_STOP_INVALID] == 1.0:
@@ -496,8 +720,30 @@ def integrate(
         K[:, :] = pk_K
     if stats[ST_STATUS] == STATUS_RUNNING and t >= t_final:
         # Close the run with the sample at t_final, if it falls on the output grid.
-        _write_outputs(model, w, t, t, 1.0, y, np.zeros((7, n)), mode, p, out_y, out_o, out_mode,
-                       out_peak, peak, ptr, dt_out, ys, dys, os, work, stats, True)
+        _write_outputs(
+            model,
+            peak_obs,
+            t,
+            t,
+            1.0,
+            y,
+            np.zeros((7, n)),
+            mode,
+            p,
+            out_y,
+            out_o,
+            out_mode,
+            out_peak,
+            peak,
+            ptr,
+            dt_out,
+            ys,
+            dys,
+            os,
+            work,
+            stats,
+            True,
+        )
     h_state[0] = h
     h_state[1] = err_old
     h_state[2] = 1.0 if rejected_last else 0.0

@@ -11,8 +11,10 @@ SOLVER_STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_events", "located events"),
     ("invalid_time_s", "time spent outside the bearing model's range"),
     ("contact_time_s", "time spent in radial contact"),
-    ("status", "0 running, 1 max_steps, 2 step underflow, 3 NaN, 4 force limit, 5 invalid, "
-               "6 output buffer overrun"),
+    (
+        "status",
+        "0 running, 1 max_steps, 2 step underflow, 3 NaN, 4 force limit, 5 invalid, 6 output buffer overrun",
+    ),
     ("max_normal_force_N", "largest normal force at any accepted step"),
     ("n_contact_repairs", "contact flags set from the geometry after a step (a missed crossing)"),
     ("n_grazing_contacts", "contact changes found inside a step whose ends agree (grazing)"),
@@ -22,12 +24,28 @@ SOLVER_STAT_FIELDS: tuple[tuple[str, str], ...] = (
 )
 N_SOLVER_STAT = len(SOLVER_STAT_FIELDS)
 (
-    ST_ACC, ST_REJ, ST_RHS, ST_EVENTS, ST_T_INVALID, ST_T_CONTACT, ST_STATUS, ST_FN_MAX,
-    ST_REPAIRS, ST_GRAZING, ST_PEAKS, ST_SLIP_REPAIRS, ST_PEAKS_LOST,
+    ST_ACC,
+    ST_REJ,
+    ST_RHS,
+    ST_EVENTS,
+    ST_T_INVALID,
+    ST_T_CONTACT,
+    ST_STATUS,
+    ST_FN_MAX,
+    ST_REPAIRS,
+    ST_GRAZING,
+    ST_PEAKS,
+    ST_SLIP_REPAIRS,
+    ST_PEAKS_LOST,
 ) = range(N_SOLVER_STAT)
 
 (
-    STATUS_RUNNING, STATUS_MAX_STEPS, STATUS_UNDERFLOW, STATUS_NAN, STATUS_FORCE, STATUS_INVALID,
+    STATUS_RUNNING,
+    STATUS_MAX_STEPS,
+    STATUS_UNDERFLOW,
+    STATUS_NAN,
+    STATUS_FORCE,
+    STATUS_INVALID,
     STATUS_OUTPUT,
 ) = range(7)
 
@@ -35,13 +53,31 @@ N_SOLVER_STAT = len(SOLVER_STAT_FIELDS)
 # of error-controlled states (a prefix of the state), and the stop rules (apart from the
 # physics: a model's parameter vector never holds them).
 SOLVER_FIELDS: tuple[str, ...] = (
-    "rtol", "h_max_free", "h_max_contact", "contact_fraction", "h_min", "max_steps",
-    "output_dt", "stick_velocity", "n_error_states", "force_stop", "stop_out_of_validity",
+    "rtol",
+    "h_max_free",
+    "h_max_contact",
+    "contact_fraction",
+    "h_min",
+    "max_steps",
+    "output_dt",
+    "stick_velocity",
+    "n_error_states",
+    "force_stop",
+    "stop_out_of_validity",
 )
 N_SOLVER = len(SOLVER_FIELDS)
 (
-    SV_RTOL, SV_HMAX_FREE, SV_HMAX_CONTACT, SV_FRAC, SV_HMIN, SV_MAX_STEPS, SV_OUT_DT, SV_VSTICK,
-    SV_N_ERR, SV_F_STOP, SV_STOP_INVALID,
+    SV_RTOL,
+    SV_HMAX_FREE,
+    SV_HMAX_CONTACT,
+    SV_FRAC,
+    SV_HMIN,
+    SV_MAX_STEPS,
+    SV_OUT_DT,
+    SV_VSTICK,
+    SV_N_ERR,
+    SV_F_STOP,
+    SV_STOP_INVALID,
 ) = range(N_SOLVER)
 
 # The output buffers are bounded: the kernel writes samples into a buffer of fixed rows and

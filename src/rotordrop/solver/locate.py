@@ -19,9 +19,25 @@ GOLDEN = 0.3819660112501051
 
 @njit(cache=True, error_model="numpy")
 def locate_event(
-    model, w, ev: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    g_lo: float, g_hi: float, b_hi: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray,
-    gs: np.ndarray, work: np.ndarray, stats: np.ndarray, v_b: np.ndarray,
+    model,
+    peak_obs: np.ndarray,
+    ev: int,
+    t: float,
+    h: float,
+    y: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    g_lo: float,
+    g_hi: float,
+    b_hi: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    gs: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
+    v_b: np.ndarray,
 ) -> tuple[float, bool]:
     """θ ∈ (0, b_hi] just past the first zero of event ``ev`` (Illinois regula falsi), and
     whether ``v_b`` holds the peak channels there (False: the search never moved b_hi)."""
@@ -53,8 +69,8 @@ def locate_event(
             b = c
             fb = fc
             moved = True
-            for j in range(w.peak_obs.size):
-                v_b[j] = abs(os[w.peak_obs[j]])
+            for j in range(peak_obs.size):
+                v_b[j] = abs(os[peak_obs[j]])
             if side == 1:
                 fa *= 0.5
             side = 1
@@ -63,9 +79,21 @@ def locate_event(
 
 @njit(cache=True, error_model="numpy")
 def _minus_contact(
-    model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
-    work: np.ndarray, stats: np.ndarray,
+    model,
+    k: int,
+    t0: float,
+    h: float,
+    y0: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    theta: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    gs: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
 ) -> float:
     """−g_k at θ on the step's dense output (the grazing search maximises it)."""
     dense_state(y0, K, h, theta, ys)
@@ -77,9 +105,21 @@ def _minus_contact(
 
 @njit(cache=True, error_model="numpy")
 def deepest_point(
-    model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    x0: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
-    work: np.ndarray, stats: np.ndarray,
+    model,
+    k: int,
+    t0: float,
+    h: float,
+    y0: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    x0: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    gs: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
 ) -> tuple[float, float]:
     """(θ, g_k) at the minimum of contact function k inside the step (Brent 1973: golden section
     with parabolic steps), started at the Hermite estimate x0. Both ends are known to be > 0."""
@@ -151,9 +191,27 @@ def deepest_point(
 
 @njit(cache=True, error_model="numpy")
 def grazing_crossing(
-    model, w, k: int, t: float, h: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray, p: np.ndarray,
-    g0: float, g1: float, d0: float, d1: float, margin: float, ys: np.ndarray, dys: np.ndarray,
-    os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray, v_b: np.ndarray,
+    model,
+    peak_obs: np.ndarray,
+    k: int,
+    t: float,
+    h: float,
+    y: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    g0: float,
+    g1: float,
+    d0: float,
+    d1: float,
+    margin: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    gs: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
+    v_b: np.ndarray,
 ) -> tuple[float, bool]:
     """θ of a contact change of event ``k`` inside a step whose ends are both on the positive
     side (a graze), or 2.0 if there is none; with ``_locate``'s flag for ``v_b``.
@@ -181,12 +239,17 @@ def grazing_crossing(
     th = min(max(th, 0.0), 1.0)
     t2 = th * th
     t3 = t2 * th
-    g_est = ((2.0 * t3 - 3.0 * t2 + 1.0) * g0 + (t3 - 2.0 * t2 + th) * m0
-             + (-2.0 * t3 + 3.0 * t2) * g1 + (t3 - t2) * m1)
+    g_est = (
+        (2.0 * t3 - 3.0 * t2 + 1.0) * g0
+        + (t3 - 2.0 * t2 + th) * m0
+        + (-2.0 * t3 + 3.0 * t2) * g1
+        + (t3 - t2) * m1
+    )
     if g_est > margin:
         return 2.0, False
     th_min, g_min = deepest_point(model, k, t, h, y, K, mode, p, th, ys, dys, os, gs, work, stats)
     if g_min > 0.0:
         return 2.0, False
-    return locate_event(model, w, k, t, h, y, K, mode, p, g0, g_min, th_min, ys, dys, os, gs, work, stats,
-                   v_b)
+    return locate_event(
+        model, peak_obs, k, t, h, y, K, mode, p, g0, g_min, th_min, ys, dys, os, gs, work, stats, v_b
+    )

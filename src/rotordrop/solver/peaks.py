@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from .contact_log import log_peak
-from .contract import R_FORCE, rhs
+from .contract import rhs
 from .dopri import dense_state
 from .layout import PTR_BASE, PTR_NEXT, ST_FN_MAX, ST_PEAKS, ST_PEAKS_LOST, ST_RHS
 
@@ -22,9 +22,22 @@ PK_VS = 4  # + n_peak: channel values at the step start; + 2 n_peak: at its end
 
 
 @njit(cache=True, error_model="numpy")
-def record_peak(w, j: int, t_pk: float, v: float, out_peak: np.ndarray, peak: np.ndarray,
-                 ptr: np.ndarray, dt_out: float, stats: np.ndarray, clog: np.ndarray,
-                 cstate: np.ndarray) -> None:
+def record_peak(
+    peak_obs: np.ndarray,
+    i_force: int,
+    ch_force: np.ndarray,
+    ch_secondary: np.ndarray,
+    j: int,
+    t_pk: float,
+    v: float,
+    out_peak: np.ndarray,
+    peak: np.ndarray,
+    ptr: np.ndarray,
+    dt_out: float,
+    stats: np.ndarray,
+    clog: np.ndarray,
+    cstate: np.ndarray,
+) -> None:
     """Put a located peak into the peak-hold sample whose interval (t_{k−1}, t_k] holds it, and
     into the contact log."""
     k = int(np.ceil(t_pk / dt_out - 1e-9))
@@ -36,12 +49,12 @@ def record_peak(w, j: int, t_pk: float, v: float, out_peak: np.ndarray, peak: np
             out_peak[row, j] = v
     elif v > peak[j]:
         peak[j] = v
-    if w.peak_obs[j] == w.reads[R_FORCE] and v > stats[ST_FN_MAX]:
+    if peak_obs[j] == i_force and v > stats[ST_FN_MAX]:
         stats[ST_FN_MAX] = v
-    for ch in range(w.channel_slot.size):
-        if w.peak_obs[j] == w.channel_force[ch]:
+    for ch in range(ch_force.size):
+        if peak_obs[j] == ch_force[ch]:
             log_peak(ch, t_pk, v, False, ptr, clog, cstate)
-        elif w.peak_obs[j] == w.channel_secondary[ch]:
+        elif peak_obs[j] == ch_secondary[ch]:
             log_peak(ch, t_pk, v, True, ptr, clog, cstate)
 
 
@@ -61,32 +74,40 @@ def _vertex(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) ->
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _rises_then_falls(w, j: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+def _rises_then_falls(n_peak: int, j: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
     """Channel j rose over the previous step and falls over this one: a maximum in between."""
     va = pk_s[PK_VS + j]
-    vb = pk_s[PK_VS + w.peak_obs.size + j]
+    vb = pk_s[PK_VS + n_peak + j]
     return vb >= va and v_end[j] <= v_start[j] and (vb > va or v_start[j] > v_end[j])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def peak_candidate(w, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+def peak_candidate(n_peak: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
     """Whether any channel has a maximum at the junction (the cheap test before the search)."""
     if pk_s[PK_HAVE] == 0.0:
         return False
-    for j in range(w.peak_obs.size):
-        if _rises_then_falls(w, j, v_start, v_end, pk_s):
+    for j in range(n_peak):
+        if _rises_then_falls(n_peak, j, v_start, v_end, pk_s):
             return True
     return False
 
 
 @njit(cache=True, error_model="numpy")
-def _worth_locating(w, j: int, t: float, h: float, theta_end: float, v_start: np.ndarray,
-                    v_end: np.ndarray, pk_s: np.ndarray) -> bool:
+def _worth_locating(
+    n_peak: int,
+    j: int,
+    t: float,
+    h: float,
+    theta_end: float,
+    v_start: np.ndarray,
+    v_end: np.ndarray,
+    pk_s: np.ndarray,
+) -> bool:
     """Channel j peaks at the junction and the parabola through the three step points promises
     more than ``PEAK_EXCESS`` over the largest of them."""
-    if not _rises_then_falls(w, j, v_start, v_end, pk_s):
+    if not _rises_then_falls(n_peak, j, v_start, v_end, pk_s):
         return False
-    vb = max(pk_s[PK_VS + w.peak_obs.size + j], v_start[j])
+    vb = max(pk_s[PK_VS + n_peak + j], v_start[j])
     if vb <= 0.0:
         return False
     _, v_v = _vertex(pk_s[PK_T0], pk_s[PK_VS + j], t, vb, t + theta_end * h, v_end[j])
@@ -95,11 +116,36 @@ def _worth_locating(w, j: int, t: float, h: float, theta_end: float, v_start: np
 
 @njit(cache=True, error_model="numpy")
 def locate_peaks(
-    model, w, t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
-    p: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
-    pk_mode: np.ndarray, pk_s: np.ndarray, out_peak: np.ndarray, peak: np.ndarray,
-    ptr: np.ndarray, dt_out: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray,
-    work: np.ndarray, stats: np.ndarray, tq: np.ndarray, vq: np.ndarray, clog: np.ndarray,
+    model,
+    peak_obs: np.ndarray,
+    i_force: int,
+    ch_force: np.ndarray,
+    ch_secondary: np.ndarray,
+    t: float,
+    h: float,
+    theta_end: float,
+    y: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    p: np.ndarray,
+    v_start: np.ndarray,
+    v_end: np.ndarray,
+    pk_y: np.ndarray,
+    pk_K: np.ndarray,
+    pk_mode: np.ndarray,
+    pk_s: np.ndarray,
+    out_peak: np.ndarray,
+    peak: np.ndarray,
+    ptr: np.ndarray,
+    dt_out: float,
+    ys: np.ndarray,
+    dys: np.ndarray,
+    os: np.ndarray,
+    work: np.ndarray,
+    stats: np.ndarray,
+    tq: np.ndarray,
+    vq: np.ndarray,
+    clog: np.ndarray,
     cstate: np.ndarray,
 ) -> None:
     """Locate the local maxima of the peak channels at the junction of the previous and this step.
@@ -125,15 +171,15 @@ def locate_peaks(
     tq[1] = tb
     tq[2] = tb
     tq[3] = t + theta_end * h
-    for jj in range(w.peak_obs.size):
+    for jj in range(peak_obs.size):
         vq[0, jj] = pk_s[PK_VS + jj]
-        vq[1, jj] = pk_s[PK_VS + w.peak_obs.size + jj]
+        vq[1, jj] = pk_s[PK_VS + peak_obs.size + jj]
         vq[2, jj] = v_start[jj]
         vq[3, jj] = v_end[jj]
     n_pts = 4
     located = False
-    for j in range(w.peak_obs.size):
-        if not _worth_locating(w, j, t, h, theta_end, v_start, v_end, pk_s):
+    for j in range(peak_obs.size):
+        if not _worth_locating(peak_obs.size, j, t, h, theta_end, v_start, v_end, pk_s):
             continue
         located = True
         i_best = 0
@@ -163,24 +209,49 @@ def locate_peaks(
                 rhs(model, t_v, ys, mode, p, dys, os, work)
             stats[ST_RHS] += 1.0
             tq[n_pts] = t_v
-            for jj in range(w.peak_obs.size):
-                vq[n_pts, jj] = abs(os[w.peak_obs[jj]])
+            for jj in range(peak_obs.size):
+                vq[n_pts, jj] = abs(os[peak_obs[jj]])
             n_pts += 1
             if vq[n_pts - 1, j] <= best_v:
                 break
             i_best = n_pts - 1
             best_v = vq[i_best, j]
             best_t = t_v
-        record_peak(w, j, best_t, best_v, out_peak, peak, ptr, dt_out, stats, clog, cstate)
+        record_peak(
+            peak_obs,
+            i_force,
+            ch_force,
+            ch_secondary,
+            j,
+            best_t,
+            best_v,
+            out_peak,
+            peak,
+            ptr,
+            dt_out,
+            stats,
+            clog,
+            cstate,
+        )
     if located:
         stats[ST_PEAKS] += 1.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def remember_step(
-    w, t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
-    v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
-    pk_mode: np.ndarray, pk_s: np.ndarray,
+    n_peak: int,
+    t: float,
+    h: float,
+    theta_end: float,
+    y: np.ndarray,
+    K: np.ndarray,
+    mode: np.ndarray,
+    v_start: np.ndarray,
+    v_end: np.ndarray,
+    pk_y: np.ndarray,
+    pk_K: np.ndarray,
+    pk_mode: np.ndarray,
+    pk_s: np.ndarray,
 ) -> None:
     pk_y[:] = y  # the stages are not copied: the integrator swaps its K with pk_K
     pk_mode[:] = mode
@@ -188,6 +259,6 @@ def remember_step(
     pk_s[PK_H] = h
     pk_s[PK_THETA] = theta_end
     pk_s[PK_HAVE] = 1.0
-    for j in range(w.peak_obs.size):
+    for j in range(n_peak):
         pk_s[PK_VS + j] = v_start[j]
-        pk_s[PK_VS + w.peak_obs.size + j] = v_end[j]
+        pk_s[PK_VS + n_peak + j] = v_end[j]

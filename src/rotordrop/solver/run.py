@@ -62,13 +62,31 @@ class Solution:
 
 
 def solve(
-    model: ModelTag, wiring: Wiring, y0: np.ndarray, mode0: np.ndarray, p: np.ndarray,
-    t_end: float, *, n_obs: int, n_event: int, n_work: int = 0, n_model_stats: int = 0,
-    rtol: float = 1e-8, atol: float | np.ndarray = 1e-10, n_error_states: int | None = None,
-    dt_out: float | None = None, h_max: float = np.inf, h_max_contact: float | None = None,
-    contact_fraction: float = 0.1, first_step: float = 1e-4, h_min: float = 1e-16,
-    max_steps: int = 10_000_000, stick_velocity: float = 0.0, force_stop: float = np.inf,
-    stop_out_of_validity: bool = False, log_rows: int = 4096,
+    model: ModelTag,
+    wiring: Wiring,
+    y0: np.ndarray,
+    mode0: np.ndarray,
+    p: np.ndarray,
+    t_end: float,
+    *,
+    n_obs: int,
+    n_event: int,
+    n_work: int = 0,
+    n_model_stats: int = 0,
+    rtol: float = 1e-8,
+    atol: float | np.ndarray = 1e-10,
+    n_error_states: int | None = None,
+    dt_out: float | None = None,
+    h_max: float = np.inf,
+    h_max_contact: float | None = None,
+    contact_fraction: float = 0.1,
+    first_step: float = 1e-4,
+    h_min: float = 1e-16,
+    max_steps: int = 10_000_000,
+    stick_velocity: float = 0.0,
+    force_stop: float = np.inf,
+    stop_out_of_validity: bool = False,
+    log_rows: int = 4096,
 ) -> Solution:
     """Integrate ``model`` from (0, y0) in mode ``mode0`` to ``t_end``.
 
@@ -97,16 +115,30 @@ def solve(
     stats[wiring.valid_stat] = -1.0
     n_peak = wiring.peak_obs.size
     n_ch = wiring.channel_slot.size
-    st = State(y, np.zeros(n), mode, np.zeros(n_obs), np.zeros(n_event), np.zeros(max(n_work, 1)),
-               np.array([first_step, 1.0, 0.0]))
+    st = State(
+        y,
+        np.zeros(n),
+        mode,
+        np.zeros(n_obs),
+        np.zeros(n_event),
+        np.zeros(max(n_work, 1)),
+        np.array([first_step, 1.0, 0.0]),
+    )
     ptr = np.zeros(N_PTR, dtype=np.int64)
     ptr[PTR_TOTAL] = n_out
     ptr[PTR_RESERVE] = 0  # one buffer holds the whole run: never return to empty it
     cstate = np.zeros((n_ch, N_CSTATE))
     cstate[:, CS_LAST_ROW] = -1.0
-    out = Output(np.zeros((n_out, n)), np.zeros((n_out, n_obs)), np.zeros((n_out, mode.size)),
-                 np.zeros((n_out, n_peak)), np.zeros(n_peak), ptr, np.full((log_rows, N_LOG), np.nan),
-                 cstate)
+    out = Output(
+        np.zeros((n_out, n)),
+        np.zeros((n_out, n_obs)),
+        np.zeros((n_out, mode.size)),
+        np.zeros((n_out, n_peak)),
+        np.zeros(n_peak),
+        ptr,
+        np.full((log_rows, N_LOG), np.nan),
+        cstate,
+    )
     mem = PeakMemory(np.zeros(n), np.zeros((7, n)), np.zeros_like(mode), np.zeros(4 + 2 * n_peak))
     start(model, 0.0, st, p)
     t = 0.0
@@ -119,10 +151,22 @@ def solve(
     n_log = int(ptr[PTR_LOG_NEXT] - ptr[PTR_LOG_BASE])
     log = out.log[:n_log]
     # Contacts still open at the end are logged with no end time.
-    still = [(ch, cstate[ch, CS_ON], np.nan, cstate[ch, CS_PEAK], cstate[ch, CS_T_PEAK],
-              cstate[ch, CS_QMAX]) for ch in range(n_ch) if cstate[ch, CS_OPEN] == 1.0]
+    still = [
+        (ch, cstate[ch, CS_ON], np.nan, cstate[ch, CS_PEAK], cstate[ch, CS_T_PEAK], cstate[ch, CS_QMAX])
+        for ch in range(n_ch)
+        if cstate[ch, CS_OPEN] == 1.0
+    ]
     if still:
         log = np.vstack([log, np.array(still)])
-    return Solution(np.arange(k) * dt_out, out.y[:k].copy(), out.o[:k].copy(), out.mode[:k].copy(),
-                    out.peak[:k].copy(), log.copy(), stats, t, y.copy(),
-                    int(stats[ST_STATUS]))
+    return Solution(
+        np.arange(k) * dt_out,
+        out.y[:k].copy(),
+        out.o[:k].copy(),
+        out.mode[:k].copy(),
+        out.peak[:k].copy(),
+        log.copy(),
+        stats,
+        t,
+        y.copy(),
+        int(stats[ST_STATUS]),
+    )

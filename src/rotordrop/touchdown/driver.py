@@ -290,7 +290,10 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             clog = np.concatenate([clog, np.full_like(clog, np.nan)])
             out = out._replace(log=clog)
 
-    returns = np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:]
+    # Progress points (returns that end no step); without a progress report the kernel returns
+    # only to have its buffers emptied and at the whirl check (each return costs ~10 µs).
+    returns = (np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:] if progress
+               else np.empty(0))
     check_t = cfg.stop.whirl_check_time_s
     check = cfg.stop.stop_on_backward_whirl and check_t < t_end
     # The whirl check is a step end (the paper stops *at* 0.5 s); the progress points are not.
