@@ -14,7 +14,8 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from rotordrop import load_preset, simulate
-from rotordrop.touchdown import layout as L
+from rotordrop.models.common import layout as L
+from rotordrop.models.rigid_3dof.rhs import evaluate
 from rotordrop.touchdown.pack import (
     absolute_tolerances,
     initial_mode,
@@ -22,7 +23,6 @@ from rotordrop.touchdown.pack import (
     pack_parameters,
     python_rhs,
 )
-from rotordrop.touchdown.rhs import evaluate
 
 
 @njit(cache=True)

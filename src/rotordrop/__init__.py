@@ -15,7 +15,7 @@ _EXPORTS = {
     "BallBearing": ".bearing", "BearingPair": ".bearing", "ConfigError": ".casefile",
     "load_config": ".casefile", "Config": ".config", "implausible_values": ".plausibility",
     "load_preset": ".presets", "load_result": ".runfile", "save_result": ".runfile",
-    "Result": ".touchdown", "simulate": ".touchdown",
+    "Result": ".touchdown", "simulate": ".api",
 }
 
 __all__ = [
@@ -24,13 +24,14 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
+    from .api import simulate
     from .bearing import BallBearing, BearingPair
     from .casefile import ConfigError, load_config
     from .config import Config
     from .plausibility import implausible_values
     from .presets import load_preset
     from .runfile import load_result, save_result
-    from .touchdown import Result, simulate
+    from .touchdown import Result
 
 
 __getattr__ = lazy_exports(__name__, globals(), _EXPORTS)

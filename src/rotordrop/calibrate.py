@@ -160,7 +160,7 @@ def check_targets(cfg: Config, targets: list[Target]) -> None:
     ones). The metric names come from a 1 ms probe of the base case, not from a list that could
     fall behind the summary."""
     from .analysis.table import summary_row
-    from .touchdown import simulate
+    from .api import simulate
 
     probe = simulate(cfg.with_overrides({"stop.t_end_s": 1e-3, "stop.stop_on_backward_whirl": False}))
     row = summary_row(probe.summary)

@@ -444,3 +444,16 @@ def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     if not isinstance(node, dict) or parts[-1] not in node:
         raise KeyError(f"unknown configuration key {key!r}")
     node[parts[-1]] = value
+
+
+def lower_bearing_values(cfg: Config) -> dict:
+    """The lower AB's effective settings (unset ones repeat the upper AB's)."""
+    lb = cfg.lower_bearing
+    ab = lb.auxiliary_bearing or cfg.auxiliary_bearing
+    c = lb.radial_clearance_m or cfg.geometry.radial_clearance_m
+    mu = cfg.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
+    mu_s = lb.static_friction_coefficient
+    if mu_s is None:
+        mu_s = cfg.friction.mu_s if lb.friction_coefficient is None else mu
+    cd = cfg.damping.coefficient_s if lb.damping_coefficient_s is None else lb.damping_coefficient_s
+    return {"bearing": ab, "clearance_m": c, "mu": mu, "mu_s": max(mu_s, mu), "c_d": cd}

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .analysis.stats import CTF, backward_probability
 from .config import Config
 from .sweep import SweepSpec, sweep
-from .sweep.stats import CTF, backward_probability
 
 C_FORWARD_BELOW = 0.35  # paper: forward for c_Tf < 0.35
 C_BACKWARD_ABOVE = 0.5  # paper: backward for c_Tf > 0.5
@@ -203,7 +203,7 @@ def claim_table(claims: list[Claim]) -> str:
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
-    from . import load_preset
+    from .presets import load_preset
 
     ap = argparse.ArgumentParser(prog="python -m rotordrop.validation",
                                  description="Run the paper-claim study and print the claim table.")

@@ -71,7 +71,7 @@ def no_settle(t, y, mode, p, dy, o, work):
 
 
 OSCILLATOR = ModelTag("test_oscillator")
-bind(OSCILLATOR, rhs=oscillator_rhs, events=no_events, event_rates=no_rates,
+bind(OSCILLATOR, WIRING, rhs=oscillator_rhs, events=no_events, event_rates=no_rates,
      event_scales=no_scales, apply_event=no_apply, turn_slip=no_turn, settle=no_settle)
 
 
@@ -99,7 +99,7 @@ def ball_bounce(ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
 
 
 BALL = ModelTag("test_bouncing_ball")
-bind(BALL, rhs=ball_rhs, events=ball_events, event_rates=no_rates, event_scales=no_scales,
+bind(BALL, WIRING, rhs=ball_rhs, events=ball_events, event_rates=no_rates, event_scales=no_scales,
      apply_event=ball_bounce, turn_slip=no_turn, settle=no_settle)
 
 

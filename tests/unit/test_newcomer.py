@@ -152,7 +152,7 @@ def test_flags_and_validity_marker_follow_cf(tmp_path):
 def test_binomial_intervals_are_scipys_exact_ones():
     from scipy.stats import beta
 
-    from rotordrop.sweep.stats import clopper_pearson
+    from rotordrop.analysis.stats import clopper_pearson
 
     for k, n in ((0, 10), (3, 10), (10, 10), (17, 50)):
         lo, hi = clopper_pearson(k, n)

@@ -20,7 +20,7 @@ G, E, Z0 = 9.81, 0.8, 1.0
 def _oscillator(h: float, t_end: float = 1.0, dt_out: float = 0.01):
     # A tolerance this loose accepts every step at the cap: the steps are h, as for a fixed-step
     # method, and the error is the method's own.
-    return solve(am.OSCILLATOR, am.WIRING, [1.0, 0.0], [0], np.array([OMEGA]), t_end,
+    return solve(am.OSCILLATOR, [1.0, 0.0], [0], np.array([OMEGA]), t_end,
                  n_obs=am.N_OBS, n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e3, atol=1e3,
                  h_max=h, first_step=h, dt_out=dt_out)
 
@@ -49,7 +49,7 @@ def test_dense_output_between_steps():
 
 
 def _ball(t_end: float):
-    return solve(am.BALL, am.WIRING, [Z0, 0.0], [0], np.array([G, E]), t_end, n_obs=am.N_OBS,
+    return solve(am.BALL, [Z0, 0.0], [0], np.array([G, E]), t_end, n_obs=am.N_OBS,
                  n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e-10, atol=1e-12, h_max=0.01,
                  dt_out=1e-3)
 
@@ -88,7 +88,7 @@ def test_registry_names_and_aliases():
 
 def test_bind_needs_the_whole_contract():
     with pytest.raises(TypeError, match=r"missing.*settle"):
-        bind(ModelTag("incomplete"), rhs=am.ball_rhs, events=am.ball_events,
+        bind(ModelTag("incomplete"), am.WIRING, rhs=am.ball_rhs, events=am.ball_events,
              event_rates=am.no_rates, event_scales=am.no_scales, apply_event=am.ball_bounce,
              turn_slip=am.no_turn)
 

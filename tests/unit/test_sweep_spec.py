@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from rotordrop.analysis.stats import backward_probability, clopper_pearson
 from rotordrop.sweep import SweepSpec, expand
 from rotordrop.sweep.spec import Distribution, parse_grid
-from rotordrop.sweep.stats import backward_probability, clopper_pearson
 
 CTF = "auxiliary_bearing.friction_torque_coefficient"
 PHASE = "rotor.unbalance_phase_rad"

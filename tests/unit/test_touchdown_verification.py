@@ -6,7 +6,7 @@ from scipy.integrate import quad, solve_ivp
 
 from rotordrop import simulate
 from rotordrop.bearing import BearingPair
-from rotordrop.touchdown import layout as L
+from rotordrop.models.common import layout as L
 from rotordrop.touchdown.pack import initial_mode, initial_state, pack_parameters, python_rhs
 
 

@@ -82,7 +82,7 @@ class _LongRuns:
 
 
 def _lower_settings(cfg: Config) -> tuple[float, float]:
-    from ..touchdown.pack import lower_bearing_values
+    from ..config import lower_bearing_values
 
     low = lower_bearing_values(cfg)
     return float(low["clearance_m"]), float(low["mu"])

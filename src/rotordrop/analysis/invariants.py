@@ -63,7 +63,7 @@ def mechanical_energy(ds, cfg: Config) -> np.ndarray:
          + 0.5 * r.polar_inertia_kg_m2 * var["spin_speed"] ** 2
          + 0.5 * cfg.auxiliary_bearing.ring_inertia_kg_m2 * var["inner_ring_speed"] ** 2)
     if cfg.model == "B":
-        from ..touchdown.pack import lower_bearing_values
+        from ..config import lower_bearing_values
 
         e = e + (0.5 * m * (var["vx0"] ** 2 + var["vy0"] ** 2)
                  + 0.5 * r.transverse_inertia_kg_m2 * (var["tilt_rate_x"] ** 2

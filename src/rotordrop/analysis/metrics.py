@@ -315,7 +315,7 @@ WHIRL_SEVERITY = ("backward", "dry_whip", "backward_rub", "irregular", "forward"
 def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float],
                           windows: list[list[float]], t_end: float) -> dict[str, Any]:
     """Model B's lower AB: the same judgement as the upper one, keys prefixed ``lower_``."""
-    from ..touchdown.pack import lower_bearing_values
+    from ..config import lower_bearing_values
 
     a = cfg.analysis
     n = n_samples(ds)

@@ -269,7 +269,7 @@ def plot_max_force_vs_ctf(runs: Any, ax=None):
 
 def plot_backward_probability(table: Any, ax=None, confidence: float = 0.95):
     """Probability of backward whirl against c_Tf with exact binomial intervals (random study)."""
-    from ..sweep.stats import backward_probability
+    from .stats import backward_probability
 
     ax = _axes(ax)
     df = study_frame(table)

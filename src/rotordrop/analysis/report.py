@@ -119,7 +119,7 @@ def _warnings(s: dict[str, Any]) -> list[str]:
 
 
 def _run_section(result, source: str, level: int) -> list[str]:
-    from ..cli.params import parameter_rows
+    from ..presets import parameter_rows
     from ..runfile import case_provenance
     from .plots import plot_axial, plot_normal_force, plot_orbit, plot_whirl
 

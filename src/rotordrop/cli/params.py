@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from ..presets import parameter_rows
 from ._app import app, check_plausible, fail
 
 # The case machinery (pydantic models, pint, the bearing model) is imported inside the
@@ -15,26 +16,6 @@ from ._app import app, check_plausible, fail
 
 params_app = typer.Typer(no_args_is_help=True, help="Parameter sets (presets) and case files.")
 app.add_typer(params_app, name="params")
-
-
-def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str, str]]:
-    """Key, value, SI unit and provenance of every field of a configuration."""
-    from ..config import flatten_dotted
-    from ..units import si_unit_of
-
-    rows = []
-    for key, value in flatten_dotted(cfg.model_dump(mode="json")):
-        unit = si_unit_of(key)
-        p = provenance.get(key, {})
-        rows.append({
-            "key": key,
-            "value": "(not set)" if value is None else (f"{value:.6g}" if isinstance(value, float)
-                                                       else str(value)),
-            "unit": unit[0] if unit else "",
-            "kind": p.get("kind", "default"),
-            "source": "; ".join(x for x in (p.get("source", ""), p.get("note", "")) if x),
-        })
-    return rows
 
 
 def _print_rows(rows: list[dict[str, str]]) -> None:

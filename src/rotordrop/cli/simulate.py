@@ -85,9 +85,9 @@ def simulate(
     ] = False,
 ) -> None:
     """Simulate one touchdown; write its run file and print its summary."""
+    from ..api import simulate as run
     from ..casefile import ConfigError
     from ..runfile import atomic_write
-    from ..touchdown import simulate as run
     from ..touchdown.result import summary_json as to_json
 
     try:

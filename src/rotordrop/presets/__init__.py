@@ -63,3 +63,23 @@ def case_provenance(cfg: Config) -> dict[str, dict[str, str]]:
             prov[key] = {"kind": "case", "source": "set in the case or an override",
                          "note": f"preset value {ref[key]!r}"}
     return prov
+
+
+def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str, str]]:
+    """Key, value, SI unit and provenance of every field of a configuration."""
+    from ..config import flatten_dotted
+    from ..units import si_unit_of
+
+    rows = []
+    for key, value in flatten_dotted(cfg.model_dump(mode="json")):
+        unit = si_unit_of(key)
+        p = provenance.get(key, {})
+        rows.append({
+            "key": key,
+            "value": "(not set)" if value is None else (f"{value:.6g}" if isinstance(value, float)
+                                                       else str(value)),
+            "unit": unit[0] if unit else "",
+            "kind": p.get("kind", "default"),
+            "source": "; ".join(x for x in (p.get("source", ""), p.get("note", "")) if x),
+        })
+    return rows

@@ -33,7 +33,16 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import types
-from numba.extending import NativeValue, models, overload, register_model, typeof_impl, unbox
+from numba.core.typing import signature
+from numba.extending import (
+    NativeValue,
+    intrinsic,
+    models,
+    overload,
+    register_model,
+    typeof_impl,
+    unbox,
+)
 
 
 class ModelType(types.Type):
@@ -55,11 +64,12 @@ def _unbox_model(typ, obj, c):
 class ModelTag:
     """The value a kernel receives for a model (it carries nothing but its type)."""
 
-    __slots__ = ("name", "numba_type")
+    __slots__ = ("name", "numba_type", "wiring")
 
     def __init__(self, name: str) -> None:
         self.name = name
         self.numba_type = ModelType(name)
+        self.wiring: Wiring | None = None  # set by bind()
 
     def __repr__(self) -> str:
         return f"ModelTag({self.name!r})"
@@ -112,88 +122,92 @@ def wiring(*, reads, peak_obs, contact_events, channels, validity) -> Wiring:
     )
 
 
-def rhs(model, t, y, mode, p, dy, o, work):
-    raise NotImplementedError("rhs() runs in compiled code only")
+# Each contract function is an intrinsic that emits a direct call of the bound model's own
+# compiled function: no wrapper in between, which would cost a call with seven array
+# arguments (~60 ns) on every right-hand-side evaluation.
+_BOUND: dict[tuple[str, ModelType], object] = {}
 
 
-def events(model, y, mode, p, o, g):
-    raise NotImplementedError("events() runs in compiled code only")
+def _forward(name: str, typingctx, model, argtys: tuple):
+    f = _BOUND.get((name, model))
+    if f is None:
+        raise TypeError(f"{name}() has no function for {model}: bind the model first")
+    fnty = typingctx.resolve_value_type(f)
+    sig_f = fnty.get_call_type(typingctx, argtys, {})
+    sig = signature(sig_f.return_type, model, *argtys)
+
+    def codegen(context, builder, sig_, args):
+        return context.get_function(fnty, sig_f)(builder, args[1:])
+
+    return sig, codegen
 
 
-def event_rates(model, y, mode, p, gd):
-    raise NotImplementedError("event_rates() runs in compiled code only")
+@intrinsic
+def rhs(typingctx, model, t, y, mode, p, dy, o, work):
+    return _forward("rhs", typingctx, model, (t, y, mode, p, dy, o, work))
 
 
-def event_scales(model, p, scale):
-    raise NotImplementedError("event_scales() runs in compiled code only")
+@intrinsic
+def events(typingctx, model, y, mode, p, o, g):
+    return _forward("events", typingctx, model, (y, mode, p, o, g))
 
 
-def apply_event(model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
-    raise NotImplementedError("apply_event() runs in compiled code only")
+@intrinsic
+def event_rates(typingctx, model, y, mode, p, gd):
+    return _forward("event_rates", typingctx, model, (y, mode, p, gd))
 
 
-def turn_slip(model, ev, t, y, mode, p, dy, o, work, stick_velocity):
-    raise NotImplementedError("turn_slip() runs in compiled code only")
+@intrinsic
+def event_scales(typingctx, model, p, scale):
+    return _forward("event_scales", typingctx, model, (p, scale))
 
 
-def settle(model, t, y, mode, p, dy, o, work):
-    raise NotImplementedError("settle() runs in compiled code only")
+@intrinsic
+def apply_event(typingctx, model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
+    return _forward("apply_event", typingctx, model,
+                    (ev, t, y, mode, p, dy, o, work, stick_velocity, stats))
+
+
+@intrinsic
+def turn_slip(typingctx, model, ev, t, y, mode, p, dy, o, work, stick_velocity):
+    return _forward("turn_slip", typingctx, model, (ev, t, y, mode, p, dy, o, work, stick_velocity))
+
+
+@intrinsic
+def settle(typingctx, model, t, y, mode, p, dy, o, work):
+    return _forward("settle", typingctx, model, (t, y, mode, p, dy, o, work))
+
+
+def wiring_of(model):
+    raise NotImplementedError("wiring_of() runs in compiled code only")
 
 
 CONTRACT = ("rhs", "events", "event_rates", "event_scales", "apply_event", "turn_slip", "settle")
 
 
-def bind(tag: ModelTag, **functions) -> None:
+def bind(tag: ModelTag, wiring: Wiring, **functions) -> None:
     """Make the contract's names mean ``functions`` (compiled, the contract's arguments less
-    ``model``) for the model ``tag`` in compiled code. Every name of ``CONTRACT`` is needed."""
+    ``model``) for the model ``tag`` in compiled code, and ``wiring_of(model)`` its wiring.
+    Every name of ``CONTRACT`` is needed.
+
+    The wiring's arrays become constants of the compiled integrator (Numba freezes the arrays a
+    compiled function closes over), so its loops over channels have fixed trip counts."""
     missing = set(CONTRACT) - set(functions)
     extra = set(functions) - set(CONTRACT)
     if missing or extra:
         raise TypeError(f"bind({tag.name!r}): missing {sorted(missing)}, unknown {sorted(extra)}")
+    if tag.wiring is not None:
+        raise TypeError(f"bind({tag.name!r}): the model is bound already")
+    tag.wiring = wiring
     T = tag.numba_type
-    f_rhs = functions["rhs"]
-    f_events = functions["events"]
-    f_rates = functions["event_rates"]
-    f_scales = functions["event_scales"]
-    f_apply = functions["apply_event"]
-    f_turn = functions["turn_slip"]
-    f_settle = functions["settle"]
+    for name in CONTRACT:
+        _BOUND[(name, T)] = functions[name]
+    w_arrays = tuple(np.ascontiguousarray(a, dtype=np.int64) for a in wiring)
+    (w_reads, w_peak, w_contact, w_slot, w_force, w_secondary, w_onset, w_valid,
+     w_valid_stat) = w_arrays
 
-    @overload(rhs)
-    def _rhs(model, t, y, mode, p, dy, o, work):
+    @overload(wiring_of, inline="always")
+    def _wiring(model):
         if model == T:
-            return lambda model, t, y, mode, p, dy, o, work: f_rhs(t, y, mode, p, dy, o, work)
-
-    @overload(events)
-    def _events(model, y, mode, p, o, g):
-        if model == T:
-            return lambda model, y, mode, p, o, g: f_events(y, mode, p, o, g)
-
-    @overload(event_rates)
-    def _rates(model, y, mode, p, gd):
-        if model == T:
-            return lambda model, y, mode, p, gd: f_rates(y, mode, p, gd)
-
-    @overload(event_scales)
-    def _scales(model, p, scale):
-        if model == T:
-            return lambda model, p, scale: f_scales(p, scale)
-
-    @overload(apply_event)
-    def _apply(model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
-        if model == T:
-            return lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity, stats: f_apply(
-                ev, t, y, mode, p, dy, o, work, stick_velocity, stats
-            )
-
-    @overload(turn_slip)
-    def _turn(model, ev, t, y, mode, p, dy, o, work, stick_velocity):
-        if model == T:
-            return lambda model, ev, t, y, mode, p, dy, o, work, stick_velocity: f_turn(
-                ev, t, y, mode, p, dy, o, work, stick_velocity
-            )
-
-    @overload(settle)
-    def _settle(model, t, y, mode, p, dy, o, work):
-        if model == T:
-            return lambda model, t, y, mode, p, dy, o, work: f_settle(t, y, mode, p, dy, o, work)
+            return lambda model: Wiring(w_reads, w_peak, w_contact, w_slot, w_force, w_secondary,
+                                        w_onset, w_valid, w_valid_stat)

@@ -42,7 +42,6 @@ from .contract import (
     R_IN_CONTACT,
     R_IN_TIMED_CONTACT,
     R_PERIOD,
-    Wiring,
     apply_event,
     event_rates,
     event_scales,
@@ -50,6 +49,7 @@ from .contract import (
     rhs,
     settle,
     turn_slip,
+    wiring_of,
 )
 from .dopri import dense_state, error_norm, rk_step
 from .layout import (
@@ -285,7 +285,6 @@ def _repair_slips(
 @njit(cache=True, error_model="numpy")
 def integrate(
     model,
-    w: Wiring,
     t: float,
     t_return: float,
     t_final: float,
@@ -323,6 +322,7 @@ def integrate(
     pk_K = mem.K
     pk_mode = mem.mode
     pk_s = mem.s
+    w = wiring_of(model)
     n_err = int(sv[SV_N_ERR])
     n_peak = w.peak_obs.size
     peak_obs = w.peak_obs

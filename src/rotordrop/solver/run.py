@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contract import ModelTag, Wiring
+from .contract import ModelTag
 from .integrator import Output, PeakMemory, State, integrate, start
 from .layout import (
     CS_LAST_ROW,
@@ -63,7 +63,6 @@ class Solution:
 
 def solve(
     model: ModelTag,
-    wiring: Wiring,
     y0: np.ndarray,
     mode0: np.ndarray,
     p: np.ndarray,
@@ -88,11 +87,15 @@ def solve(
     stop_out_of_validity: bool = False,
     log_rows: int = 4096,
 ) -> Solution:
-    """Integrate ``model`` from (0, y0) in mode ``mode0`` to ``t_end``.
+    """Integrate ``model`` (a bound :class:`~.contract.ModelTag`) from (0, y0) in mode ``mode0``
+    to ``t_end``.
 
     ``n_model_stats`` statistics of the model's own follow the solver's; those its wiring names
     as first-invalid times start at −1. ``dt_out`` defaults to t_end / 1000.
     """
+    wiring = model.wiring
+    if wiring is None:
+        raise TypeError(f"model {model.name!r} is not bound (rotordrop.solver.contract.bind)")
     y = np.array(y0, dtype=np.float64)
     mode = np.array(mode0, dtype=np.int64)
     n = y.size
@@ -144,7 +147,7 @@ def solve(
     t = 0.0
     while t < t_end and stats[ST_STATUS] == STATUS_RUNNING:
         t_before = t
-        t = integrate(model, wiring, t, t_end, t_end, st, p, atol_v, sv, stats, out, mem)
+        t = integrate(model, t, t_end, t_end, st, p, atol_v, sv, stats, out, mem)
         if t == t_before and stats[ST_STATUS] == STATUS_RUNNING:
             raise RuntimeError("the contact log is full: raise log_rows")
     k = int(ptr[PTR_NEXT])

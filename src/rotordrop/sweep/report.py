@@ -14,7 +14,7 @@ from ..analysis.plots import (
     plot_whirl_vs_ctf,
 )
 from ..analysis.report import _figure, _page, _table, figure_png
-from .stats import CTF, backward_probability
+from ..analysis.stats import CTF, backward_probability
 from .store import load_sweep_table, read_manifest
 
 

@@ -37,7 +37,8 @@ def _die_with_parent() -> None:
 
 def warm() -> bool:
     """Load (or compile) the kernels once per worker before cases start."""
-    from .. import load_preset, simulate
+    from ..api import simulate
+    from ..presets import load_preset
 
     simulate(load_preset("sun2021").with_overrides({"stop.t_end_s": 2e-3, "solver.segments": 1}))
     return True
@@ -61,8 +62,8 @@ def run_case(case: Case, out_dir: str | None, write_runs: bool) -> dict[str, Any
     """Simulate one case; a Python error becomes a row with ``termination = "error"``."""
     import os
 
+    from ..api import simulate
     from ..runfile import save_result
-    from ..touchdown import simulate
 
     t0 = time.perf_counter()
     row: dict[str, Any] = {"case_index": case.index, "case_id": case.case_id, "seed": case.seed}

@@ -15,8 +15,8 @@ import numpy as np
 
 from ..config import Config
 from ..models import get_model
+from ..models.common import layout as L
 from ..solver.integrator import Output, PeakMemory, State, integrate, is_compiled, start
-from . import layout as L
 from .output import (
     CHUNK_ROWS,
     LOG_ROWS,
@@ -47,9 +47,14 @@ from .whirl import classify_whirl, filter_length_s, stops_run
 ProgressCallback = Callable[[float, float], Any]
 
 
-def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None,
-             run_file: str | Path | None = None) -> Result:
-    """Simulate one touchdown. Termination is a value (``Result.termination``), not an exception.
+def run_touchdown(cfg: Config, *, progress: ProgressCallback | bool | None = None,
+                  run_file: str | Path | None = None,
+                  analyse: Callable[[Result], None] | None = None) -> Result:
+    """Integrate one touchdown: the solver's result. Termination is a value
+    (``Result.termination``), not an exception. The public :func:`rotordrop.simulate` adds the
+    metrics and the invariants through ``analyse`` (called on the result before any file is
+    finished, so that the run file holds them); without it the summary says only whether the
+    integration failed.
 
     ``progress`` is a callable ``(t_now, t_end)`` called ``solver.segments`` times over the run,
     or ``True`` for a tqdm bar over simulated time. The kernel returns to Python at those points
@@ -94,16 +99,11 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None,
             ds = sink.finish()
         res = Result.from_run(cfg, ds, termination, stats, t, y, time.perf_counter() - wall0)
         res.stats["integration_wall_time_s"] = t_kernel
-        if ds.sizes["time"] > 1:
-            from ..analysis.metrics import touchdown_metrics
-
-            res.summary.update(touchdown_metrics(ds, cfg, res.stats))
-        from ..analysis.invariants import check_invariants
-
         reasons = [f"numerical failure: {termination}"] if res.is_numerical_failure else []
-        reasons += check_invariants(ds, cfg, res.summary, res.stats)
         res.summary["valid_result"] = not reasons
         res.summary["invalid_reasons"] = reasons
+        if analyse is not None:
+            analyse(res)
         if isinstance(sink, FileSink):
             digest = sink.digests.hexdigest()
             if run_file is not None:
@@ -317,7 +317,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
                 i_ret = int(np.searchsorted(returns, t, side="right"))
                 t_ret = min(float(returns[i_ret]) if i_ret < returns.size else t_stop, t_stop)
                 tk = time.perf_counter()
-                t = integrate(model.tag, w, t, t_ret, t_stop, st, p, atol, sv, stats, out, mem)
+                t = integrate(model.tag, t, t_ret, t_stop, st, p, atol, sv, stats, out, mem)
                 t_kernel += time.perf_counter() - tk
                 interrupt.check()
                 if (cap - (ptr[L.PTR_NEXT] - ptr[L.PTR_BASE]) < reserve + lookback

@@ -20,7 +20,7 @@ import xarray as xr
 
 from .._version import __version__
 from ..config import Config
-from . import layout as L
+from ..models.common import layout as L
 
 # Rows per buffer and per file chunk: 2^16 samples (6.5 s at 10 kHz), a few tens of MB.
 CHUNK_ROWS = 1 << 16
@@ -60,7 +60,7 @@ FLAG_OBS = frozenset({"valid", "valid_lower"})
 
 def columns(cfg: Config) -> list[Column]:
     """The run's time-series variables, in file order, with CF ``units`` and ``long_name``."""
-    from . import layout_b as LB
+    from ..models.rigid_5dof import layout as LB
 
     model_b = cfg.model == "B"
     lower = model_b and cfg.lower_bearing.enabled
@@ -100,7 +100,7 @@ def columns(cfg: Config) -> list[Column]:
 def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarray,
                  modes: np.ndarray, peaks: np.ndarray) -> dict[str, np.ndarray]:
     """Each variable's values over a block of kernel rows (contiguous copies)."""
-    from .rhs_b import ab_offset
+    from ..models.rigid_5dof.rhs import ab_offset
 
     src = {"state": ys, "obs": obs, "mode": modes, "peak": peaks}
     out: dict[str, np.ndarray] = {}
@@ -110,7 +110,7 @@ def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarra
             out[c.name] = np.ascontiguousarray(src[c.source][:, c.index], dtype=c.dtype)
             continue
         if c.index not in ab:
-            from . import layout_b as LB
+            from ..models.rigid_5dof import layout as LB
 
             r = cfg.rotor
             h = (r.bearing_distance_m if c.index == 0

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..bearing.layout import ROW_SIZE
-from ..config import Config
+from ..config import Config, lower_bearing_values
 from ..models import canonical_name
-from . import layout as L
-from . import layout_b as LB
+from ..models.common import layout as L
+from ..models.rigid_5dof import layout as LB
 
 
 def pack_parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
@@ -48,19 +48,6 @@ def pack_parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     if with_bearings:
         p[L.P_ROW : L.P_ROW + ROW_SIZE] = ab.row.kernel_params
     return p
-
-
-def lower_bearing_values(cfg: Config) -> dict:
-    """The lower AB's effective settings (unset ones repeat the upper AB's)."""
-    lb = cfg.lower_bearing
-    ab = lb.auxiliary_bearing or cfg.auxiliary_bearing
-    c = lb.radial_clearance_m or cfg.geometry.radial_clearance_m
-    mu = cfg.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
-    mu_s = lb.static_friction_coefficient
-    if mu_s is None:
-        mu_s = cfg.friction.mu_s if lb.friction_coefficient is None else mu
-    cd = cfg.damping.coefficient_s if lb.damping_coefficient_s is None else lb.damping_coefficient_s
-    return {"bearing": ab, "clearance_m": c, "mu": mu, "mu_s": max(mu_s, mu), "c_d": cd}
 
 
 def pack_parameters_b(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
@@ -286,7 +273,7 @@ def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float,
 
 
 def _initial_mode_b(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.ndarray:
-    from .rhs_b import ab_point
+    from ..models.rigid_5dof.rhs import ab_point
 
     mode = np.zeros(LB.N_MODE_B, dtype=np.int64)
     xu, yu, _, _ = ab_point(y, p[LB.PB_H_U])
@@ -309,7 +296,7 @@ def python_rhs(p: np.ndarray, mode: np.ndarray):
     Used to cross-check the compiled integrator against ``scipy.integrate.solve_ivp`` and to
     measure the cost of a Python-driven integration.
     """
-    from .rhs import evaluate
+    from ..models.rigid_3dof.rhs import evaluate
 
     o = np.zeros(L.N_OBS)
     work = np.zeros(L.N_WORK)

@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..config import Config
-from . import layout as L
+from ..models.common import layout as L
 from .output import column_max
 
 

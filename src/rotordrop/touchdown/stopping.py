@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import layout as L
+from ..models.common import layout as L
 
 TERMINATION_BY_STATUS = {
     L.STATUS_MAX_STEPS: "max_steps",

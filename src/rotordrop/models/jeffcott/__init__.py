@@ -22,20 +22,22 @@ def _apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
                   ST_FIRST_CONTACT)
 
 
+WIRING = wiring(
+    reads=(K.O_PERIOD, K.O_IN_CONTACT, K.O_IN_CONTACT, K.O_FN),
+    peak_obs=(K.O_FN,),
+    contact_events=(K.EV_CONTACT,),
+    channels=((K.MD_CONTACT, K.O_FN, K.O_FN, ST_ONSETS),),
+    validity=((K.O_VALID, ST_FIRST_INVALID),),
+)
+
 TAG = ModelTag("jeffcott")
-bind(TAG, rhs=K.rhs, events=K.events, event_rates=K.event_rates, event_scales=K.event_scales,
+bind(TAG, WIRING, rhs=K.rhs, events=K.events, event_rates=K.event_rates, event_scales=K.event_scales,
      apply_event=_apply_event, turn_slip=K.turn_slip, settle=K.settle)
 
 MODEL = ModelSpec(
     name="jeffcott",
     tag=TAG,
-    wiring=wiring(
-        reads=(K.O_PERIOD, K.O_IN_CONTACT, K.O_IN_CONTACT, K.O_FN),
-        peak_obs=(K.O_FN,),
-        contact_events=(K.EV_CONTACT,),
-        channels=((K.MD_CONTACT, K.O_FN, K.O_FN, ST_ONSETS),),
-        validity=((K.O_VALID, ST_FIRST_INVALID),),
-    ),
+    wiring=WIRING,
     n_work=1,
     description="Jeffcott rotor rubbing on one rigid stator ring (worked example)",
 )
@@ -67,7 +69,7 @@ def simulate(p: np.ndarray, t_end_s: float, *, x0_m: float = 0.0, y0_m: float = 
     """Run the model from rest at (x0, y0) out of contact; a :class:`rotordrop.solver.run.Solution`."""
     from ...solver.run import solve
 
-    return solve(TAG, MODEL.wiring, [x0_m, y0_m, 0.0, 0.0, 0.0], [0, 1], p, t_end_s,
+    return solve(TAG, [x0_m, y0_m, 0.0, 0.0, 0.0], [0, 1], p, t_end_s,
                  n_obs=K.N_OBS, n_event=K.N_EVENT, n_work=MODEL.n_work,
                  n_model_stats=N_MODEL_STATS, rtol=rtol, atol=1e-12, n_error_states=4,
                  dt_out=dt_out_s, h_max=max_step_s)

@@ -3,7 +3,7 @@ and damping c, spinning at a constant Ω with unbalance U, that can rub on one r
 at radial clearance δ (the classic rotor–stator rub model; Jeffcott 1919, Muszynska 2005
 ch. 7). The ring contact is a linear spring k_c with Sopanen's damping and Coulomb friction
 against the journal's surface speed; the contact and friction laws are the touchdown models'
-(:mod:`rotordrop.touchdown.physics`), not copies.
+(:mod:`rotordrop.models.common.physics`), not copies.
 
 State: x, y, ẋ, ẏ, spin angle θ. Modes: the contact flag, the slip direction. Events: contact
 on/off (±(r − δ)), the sliding velocity reaching zero (the friction turns).
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ...touchdown.physics import (
+from ..common.physics import (
     coulomb_slip_force,
     polar_kinematics,
     sliding_velocity,

@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..bearing.layout import R_Q_LIMIT, R_SG_LIMIT
-from ..bearing.loads import pair_forces, row_forces_sjovall
-from .layout import (
+from ...bearing.layout import R_Q_LIMIT, R_SG_LIMIT
+from ...bearing.loads import pair_forces, row_forces_sjovall
+from ..common.layout import (
     MD_AC,
     MD_AX,
     MD_CYL,
@@ -92,7 +92,7 @@ from .layout import (
     S_Y,
     S_Z,
 )
-from .physics import (
+from ..common.physics import (
     coulomb_slip_force,
     face_slip_velocity,
     lateral_acceleration_model_a,
@@ -102,7 +102,7 @@ from .physics import (
     sopanen_damped_force,
     unbalance_force,
 )
-from .stick import solve_stick
+from ..common.stick import solve_stick
 
 
 @njit(cache=True, error_model="numpy")

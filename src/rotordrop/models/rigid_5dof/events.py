@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .layout import (
+from ..common.layout import (
     EV_AX,
     EV_AXIAL,
     EV_CYL,
@@ -48,7 +48,9 @@ from .layout import (
     ST_T_RC,
     ST_T_RC_L,
 )
-from .layout_b import (
+from ..common.physics import polar_kinematics
+from ..common.stick import ZERO_SLIP
+from .layout import (
     B_BD,
     B_BD_L,
     B_VZ,
@@ -70,9 +72,7 @@ from .layout_b import (
     PB_H_U,
     PB_LOWER_ON,
 )
-from .physics import polar_kinematics
-from .rhs_b import ab_point, evaluate_b
-from .stick import ZERO_SLIP
+from .rhs import ab_point, evaluate_b
 
 N_IFACE = 6
 IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L, IF_AX = range(N_IFACE)

@@ -13,7 +13,7 @@ from here.
 from __future__ import annotations
 
 # The solver's own tables, used with these throughout the touchdown package.
-from ..solver.layout import (  # noqa: F401
+from ...solver.layout import (  # noqa: F401
     CS_COUNT,
     CS_LAST_ROW,
     CS_ON,

@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..bearing.layout import R_Q_LIMIT, R_SG_LIMIT, ROW_SIZE
-from ..bearing.loads import pair_forces, row_forces_sjovall
-from .layout import (
+from ...bearing.layout import R_Q_LIMIT, R_SG_LIMIT, ROW_SIZE
+from ...bearing.loads import pair_forces, row_forces_sjovall
+from ..common.layout import (
     O_AD,
     O_AD_L,
     O_DA,
@@ -61,7 +61,16 @@ from .layout import (
     O_VALID_L,
     O_VE,
 )
-from .layout_b import (
+from ..common.physics import (
+    coulomb_slip_force,
+    face_slip_velocity,
+    polar_kinematics,
+    ring_friction_torque,
+    sliding_velocity,
+    sopanen_damped_force,
+)
+from ..common.stick import solve_stick
+from .layout import (
     B_AL,
     B_AL_L,
     B_BD,
@@ -137,15 +146,6 @@ from .layout_b import (
     PB_TAU_B,
     PB_U_COUPLE,
 )
-from .physics import (
-    coulomb_slip_force,
-    face_slip_velocity,
-    polar_kinematics,
-    ring_friction_torque,
-    sliding_velocity,
-    sopanen_damped_force,
-)
-from .stick import solve_stick
 
 
 @njit(cache=True, error_model="numpy")

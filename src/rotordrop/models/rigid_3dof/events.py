@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .layout import (
+from ..common.layout import (
     EV_AX,
     EV_AXIAL,
     EV_CYL,
@@ -63,9 +63,9 @@ from .layout import (
     ST_T_AC,
     ST_T_RC,
 )
-from .physics import polar_kinematics
+from ..common.physics import polar_kinematics
+from ..common.stick import ZERO_SLIP
 from .rhs import evaluate
-from .stick import ZERO_SLIP
 
 
 @njit(cache=True, error_model="numpy")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..bearing.torque import load_torque_Nm, viscous_torque_Nm
+from ...bearing.torque import load_torque_Nm, viscous_torque_Nm
 
 
 @njit(cache=True, error_model="numpy")
