@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import numpy as np
 
 from . import load_preset, save_result, simulate
-from .analysis.plots import PLOT_KINDS, plot_max_force_vs_ctf, plot_whirl_vs_ctf
+from .analysis.plots import PLOT_KINDS, plot_max_force_by, plot_whirl_by
 from .analysis.report import write_report
 from .cli.bearing import bearing_table
 
@@ -58,8 +58,8 @@ def main(out_dir: str = "demo-output") -> int:
         written.append(save_result(res, out / f"run_{tag}.nc", command="make demo"))
         for kind, fn in PLOT_KINDS.items():
             written.append(_save(fn(res), out / f"{kind}_{tag}.png"))
-    written.append(_save(plot_whirl_vs_ctf(results), out / "whirl_vs_ctf.png"))
-    written.append(_save(plot_max_force_vs_ctf(results), out / "max_force_vs_ctf.png"))
+    written.append(_save(plot_whirl_by(results), out / "whirl_vs_ctf.png"))
+    written.append(_save(plot_max_force_by(results), out / "max_force_vs_ctf.png"))
     written.append(write_report(results, out / "report.html"))
     print("\nwritten:")
     for p in written:

@@ -236,12 +236,12 @@ def _figures(grid: pd.DataFrame, mc: pd.DataFrame, out: Path) -> None:
     from .analysis.plots import (
         plot_backward_probability,
         plot_force_distribution,
-        plot_max_force_vs_ctf,
-        plot_whirl_vs_ctf,
+        plot_max_force_by,
+        plot_whirl_by,
     )
 
-    for name, fn, df in (("fig3_whirl_vs_ctf", plot_whirl_vs_ctf, grid),
-                         ("fig6_max_force_vs_ctf", plot_max_force_vs_ctf, grid),
+    for name, fn, df in (("fig3_whirl_vs_ctf", plot_whirl_by, grid),
+                         ("fig6_max_force_vs_ctf", plot_max_force_by, grid),
                          ("band_backward_probability", plot_backward_probability, mc),
                          ("band_force_distribution", plot_force_distribution, mc)):
         ax = fn(df)

@@ -14,7 +14,7 @@ from matplotlib.axes import Axes
 from typer.testing import CliRunner
 
 import rotordrop as rd
-from rotordrop.analysis.plots import PLOT_KINDS, plot_max_force_vs_ctf, plot_whirl_vs_ctf
+from rotordrop.analysis.plots import PLOT_KINDS, plot_max_force_by, plot_whirl_by
 from rotordrop.analysis.report import write_report
 from rotordrop.cli import app
 
@@ -47,12 +47,12 @@ def test_orbit_shows_the_clearance_circle(paper_runs):
 
 def test_study_figures(paper_runs):
     runs = list(paper_runs.values())
-    ax = plot_whirl_vs_ctf(runs)
+    ax = plot_whirl_by(runs)
     mean_line = ax.lines[0]
     assert list(mean_line.get_xdata()) == [0.1, 2.0]
     assert mean_line.get_ydata()[1] < 0 < mean_line.get_ydata()[0]
     plt.close(ax.figure)
-    ax = plot_max_force_vs_ctf(runs)
+    ax = plot_max_force_by(runs)
     first = ax.lines[0]
     assert first.get_ydata()[1] > 800e3
     assert any("C =" in ln.get_label() for ln in ax.lines)
@@ -118,3 +118,20 @@ def test_report_renders_in_headless_chromium(paper_runs, tmp_path, ctf):
     img = plt.imread(shot)
     assert img.shape[0] == 1600 and img.shape[1] == 1200
     assert img[..., :3].std() > 0.05  # not a blank page
+
+
+def test_study_figures_by_another_key(paper_runs):
+    import pandas as pd
+
+    from rotordrop.analysis.table import study_frame
+
+    runs = list(paper_runs.values())
+    key = "geometry.radial_clearance_m"
+    df = study_frame(runs, key)
+    df[key] = [1.9e-4, 1.5e-4]  # as a sweep over the clearance would have them
+    ax = plot_whirl_by(df, by=key)
+    assert ax.get_xlabel() == f"{key} [m]"
+    assert list(ax.lines[0].get_xdata()) == [1.5e-4, 1.9e-4]
+    plt.close(ax.figure)
+    with pytest.raises(KeyError, match="was not swept"):
+        study_frame(pd.DataFrame({"x": [1]}), key)

@@ -216,3 +216,17 @@ def test_sweep_command_runs_and_reports(tmp_path):
     assert r.exit_code == 0, r.output
     text = (tmp_path / "r.html").read_text()
     assert "rotordrop study report" in text and "data:image/png;base64," in text
+
+
+def test_a_sweep_over_any_key_gets_its_figures(tmp_path):
+    # Not c_Tf: the friction coefficient. The report draws the study figures against it.
+    out = tmp_path / "mu"
+    r = invoke("sweep", "--grid", "friction.coefficient=0.1,0.2", "--set", "stop.t_end_s=0.03",
+               "--serial", "-o", out, "--quiet")
+    assert r.exit_code == 0, r.output
+    r = invoke("report", out, "-o", tmp_path / "r.html")
+    assert r.exit_code == 0, r.output
+    text = (tmp_path / "r.html").read_text()
+    assert "Whirl and force against friction.coefficient" in text
+    assert text.count("data:image/png;base64,") == 2
+    assert "against c_Tf" not in text

@@ -16,6 +16,7 @@ from ..touchdown import output
 from ..touchdown.output import blocks, n_samples, read
 from ..touchdown.whirl import filter_length_s
 from .metrics import ensure_metrics, sample_interval, whirl_speed_rows
+from .stats import CTF
 from .table import study_frame
 
 
@@ -112,9 +113,24 @@ def _window(ds, window):
     return ds.sel(time=slice(float(window[0]), float(window[1])))
 
 
-def _per_ctf(df, how: dict[str, str]):
-    """One value per c_Tf (a random study has many drops per c_Tf): mean, min or max."""
-    return df.groupby("c_Tf", sort=True).agg({k: v for k, v in how.items() if k in df})
+def _per(df, by: str, how: dict[str, str]):
+    """One value per value of ``by`` (a random study has many drops per grid point): mean, min
+    or max."""
+    return df.groupby(by, sort=True).agg({k: v for k, v in how.items() if k in df})
+
+
+def key_label(key: str) -> str:
+    """Axis label of a swept key: its name and SI unit (c_Tf by the paper's symbol)."""
+    if key == CTF:
+        return "friction torque coefficient c_Tf"
+    from ..units import si_unit_of
+
+    unit = si_unit_of(key)
+    return f"{key} [{unit[0]}]" if unit and unit[0] not in ("", "1") else key
+
+
+def _short(key: str) -> str:
+    return "c_Tf" if key == CTF else key.rsplit(".", 1)[-1]
 
 
 def plot_orbit(result, ax=None, window: Sequence[float] | None = None,
@@ -221,14 +237,15 @@ def plot_whirl(result, ax=None, window: Sequence[float] | None = None):
     return ax
 
 
-def plot_whirl_vs_ctf(runs: Any, ax=None):
-    """Whirl speed All and Steady against c_Tf, marked by direction (paper Fig 3).
+def plot_whirl_by(runs: Any, ax=None, by: str = CTF):
+    """Whirl speed All and Steady against the swept key ``by`` (c_Tf: the paper's Fig 3),
+    marked by direction.
 
     ``runs``: a sequence of Results or a study table (one row per run, see ``study_frame``).
     """
     ax = _axes(ax)
-    df = study_frame(runs).sort_values("c_Tf")
-    agg = _per_ctf(df, {"whirl_speed_all_mean_rad_s": "mean", "whirl_speed_all_min_rad_s": "min",
+    df = study_frame(runs, by).sort_values(by)
+    agg = _per(df, by, {"whirl_speed_all_mean_rad_s": "mean", "whirl_speed_all_min_rad_s": "min",
                         "whirl_speed_all_max_rad_s": "max", "whirl_speed_steady_mean_rad_s": "mean"})
     ax.plot(agg.index, agg["whirl_speed_all_mean_rad_s"], "o-", ms=4, lw=0.8, label="All (mean)")
     ax.fill_between(agg.index, agg["whirl_speed_all_min_rad_s"], agg["whirl_speed_all_max_rad_s"],
@@ -239,56 +256,58 @@ def plot_whirl_vs_ctf(runs: Any, ax=None):
     for d, m in markers.items():
         part = df[df["whirl_direction"] == d]
         if len(part):
-            ax.scatter(part["c_Tf"], part["whirl_speed_final_rad_s"], marker=m, s=30, zorder=3,
+            ax.scatter(part[by], part["whirl_speed_final_rad_s"], marker=m, s=30, zorder=3,
                        label=f"final, {d}")
     ax.axhline(0.0, color="0.5", lw=0.6)
-    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="whirl speed [rad/s]",
-           title="whirl speed against c_Tf")
+    ax.set(xlabel=key_label(by), ylabel="whirl speed [rad/s]",
+           title=f"whirl speed against {_short(by)}")
     ax.legend(fontsize=7)
     return ax
 
 
-def plot_max_force_vs_ctf(runs: Any, ax=None):
-    """Windowed maximum normal force against c_Tf with the rated dynamic load (paper Fig 6)."""
+def plot_max_force_by(runs: Any, ax=None, by: str = CTF):
+    """Windowed maximum normal force against the swept key ``by`` (c_Tf: the paper's Fig 6),
+    with the rated dynamic load."""
     ax = _axes(ax)
-    df = study_frame(runs).sort_values("c_Tf")
+    df = study_frame(runs, by).sort_values(by)
     cols = sorted(c for c in df.columns if c.startswith("max_normal_force_by_window_N["))
     windows = df.attrs.get("force_windows_s", [])
-    agg = _per_ctf(df, {c: "max" for c in cols})
+    agg = _per(df, by, {c: "max" for c in cols})
     for i, col in enumerate(cols):
         lab = f"{windows[i][0]:g}–{windows[i][1]:g} s" if i < len(windows) else col
         ax.semilogy(agg.index, agg[col], "o-", ms=4, lw=0.8, label=lab)
     if "rated_dynamic_load_N" in df:
         C = float(df["rated_dynamic_load_N"].iloc[0])
         ax.axhline(C, color="C3", ls="--", lw=1.0, label=f"C = {C / 1e3:.1f} kN")
-    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="max normal force [N]",
-           title="maximum normal force by window against c_Tf")
+    ax.set(xlabel=key_label(by), ylabel="max normal force [N]",
+           title=f"maximum normal force by window against {_short(by)}")
     ax.legend(fontsize=7)
     return ax
 
 
-def plot_backward_probability(table: Any, ax=None, confidence: float = 0.95):
-    """Probability of backward whirl against c_Tf with exact binomial intervals (random study)."""
+def plot_backward_probability(table: Any, ax=None, confidence: float = 0.95, by: str = CTF):
+    """Probability of backward whirl against the swept key ``by`` with exact binomial intervals
+    (random study)."""
     from .stats import backward_probability
 
     ax = _axes(ax)
-    df = study_frame(table)
-    p = backward_probability(df, by="c_Tf", confidence=confidence)
+    df = study_frame(table, by)
+    p = backward_probability(df, by=by, confidence=confidence)
     yerr = np.vstack([p["p_backward"] - p["ci_low"], p["ci_high"] - p["p_backward"]])
-    ax.errorbar(p["c_Tf"], p["p_backward"], yerr=yerr, fmt="o-", ms=4, lw=0.8, capsize=3,
+    ax.errorbar(p[by], p["p_backward"], yerr=yerr, fmt="o-", ms=4, lw=0.8, capsize=3,
                 label=f"P(backward), {confidence:.0%} Clopper–Pearson")
-    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="probability of backward whirl",
+    ax.set(xlabel=key_label(by), ylabel="probability of backward whirl",
            ylim=(-0.03, 1.03), title=f"backward whirl probability ({int(p['n'].sum())} valid drops)")
     ax.legend(fontsize=7)
     return ax
 
 
-def plot_force_distribution(table: Any, ax=None, window: int = 0):
-    """Distribution of a window's maximum normal force per c_Tf (box plot), with C."""
+def plot_force_distribution(table: Any, ax=None, window: int = 0, by: str = CTF):
+    """Distribution of a window's maximum normal force per value of ``by`` (box plot), with C."""
     ax = _axes(ax)
-    df = study_frame(table)
+    df = study_frame(table, by)
     col = f"max_normal_force_by_window_N[{window}]"
-    groups = [(c, g[col].dropna().values) for c, g in df.groupby("c_Tf", sort=True)]
+    groups = [(c, g[col].dropna().values) for c, g in df.groupby(by, sort=True)]
     groups = [(c, v) for c, v in groups if v.size]
     pos = [c for c, _ in groups]
     width = 0.6 * (min(np.diff(pos)) if len(pos) > 1 else 0.1)
@@ -300,7 +319,7 @@ def plot_force_distribution(table: Any, ax=None, window: int = 0):
         ax.legend(fontsize=7)
     wins = df.attrs.get("force_windows_s", [])
     lab = f"{wins[window][0]:g}–{wins[window][1]:g} s" if window < len(wins) else f"window {window}"
-    ax.set(xlabel="friction torque coefficient c_Tf", ylabel="max normal force [N]",
+    ax.set(xlabel=key_label(by), ylabel="max normal force [N]",
            title=f"maximum normal force in {lab}, distribution over drops")
     return ax
 

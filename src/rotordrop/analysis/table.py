@@ -10,6 +10,8 @@ from typing import Any
 
 import pandas as pd
 
+from .stats import CTF
+
 # Metrics that are lists of per-window values; their windows go to the table's metadata.
 WINDOWED_KEYS = (
     "max_normal_force_by_window_N",
@@ -33,20 +35,29 @@ def summary_row(summary: Mapping[str, Any]) -> dict[str, Any]:
     return row
 
 
-def study_frame(runs: Any) -> pd.DataFrame:
-    """A DataFrame with a ``c_Tf`` column and every summary metric, from Results or a table."""
+def study_frame(runs: Any, by: str = CTF) -> pd.DataFrame:
+    """A DataFrame with a column for the swept key ``by`` (a dotted case key; c_Tf by default)
+    and every summary metric, from Results or a study table (which has its swept keys already).
+    """
     if isinstance(runs, pd.DataFrame):
-        df = runs.copy()
-        if "c_Tf" not in df and "auxiliary_bearing.friction_torque_coefficient" in df:
-            df["c_Tf"] = df["auxiliary_bearing.friction_torque_coefficient"]
-        return df
+        if by not in runs:
+            raise KeyError(f"the study table has no column {by!r}: it was not swept")
+        return runs.copy()
     rows = []
     windows = None
     for r in runs:
         row = summary_row(r.summary)
-        row["c_Tf"] = r.config.auxiliary_bearing.friction_torque_coefficient
+        row[by] = config_value(r.config, by)
         rows.append(row)
         windows = windows or r.summary.get("force_windows_s")
     df = pd.DataFrame(rows)
     df.attrs["force_windows_s"] = windows or []
     return df
+
+
+def config_value(cfg: Any, key: str) -> Any:
+    """The value of a dotted key of a configuration."""
+    value = cfg
+    for part in key.split("."):
+        value = getattr(value, part)
+    return value

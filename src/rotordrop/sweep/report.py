@@ -1,5 +1,6 @@
-"""The report of a study folder: what was run, the c_Tf figures, and for random studies the
-probability of backward whirl and the distribution of the windowed maximum normal force."""
+"""The report of a study folder: what was run, the figures by every swept key (c_Tf as in the
+paper, or any other), and for random studies the probability of backward whirl by that key and
+the distribution of the windowed maximum normal force."""
 
 from __future__ import annotations
 
@@ -10,8 +11,8 @@ from pathlib import Path
 from ..analysis.plots import (
     plot_backward_probability,
     plot_force_distribution,
-    plot_max_force_vs_ctf,
-    plot_whirl_vs_ctf,
+    plot_max_force_by,
+    plot_whirl_by,
 )
 from ..analysis.report import _figure, _page, _table, figure_png
 from ..analysis.stats import CTF, backward_probability
@@ -39,27 +40,35 @@ def sweep_report_html(folder: str | Path) -> str:
         ["whirl outcomes", ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))],
         ["cases without a valid result", int((df["status"] != "ok").sum()) if len(df) else 0],
     ]))
-    if CTF in df and df[CTF].nunique() > 1:
+    # Every grid key that takes more than one value gets the study figures by that key (c_Tf
+    # first: the paper's), and a random study its probability of backward whirl by that key.
+    swept = sorted((k for k in spec["grid"] if k in df and df[k].nunique() > 1),
+                   key=lambda k: (k != CTF, k))
+    for key in swept:
+        name = "c_Tf" if key == CTF else key
         if spec["random"]:
-            p = backward_probability(df)
-            cols = [CTF, "n", "n_backward", "n_dry_whip", "n_irregular", "n_invalid", "p_backward",
+            p = backward_probability(df, by=key)
+            cols = [key, "n", "n_backward", "n_dry_whip", "n_irregular", "n_invalid", "p_backward",
                     "ci_low", "ci_high", "p_dry_whip", "dry_whip_ci_low", "dry_whip_ci_high"]
-            body += ["<h2>Probability of backward whirl</h2>",
+            body += [f"<h2>Probability of backward whirl by {html.escape(name)}</h2>",
                      "<p>Backward: a negative mean whirl speed over the check window (the paper's "
                      "criterion), a bouncing backward rub or a dry whip; dry whip: the ring "
                      "stopped or |α̇| &gt; 2Ω. Intervals are exact (Clopper-Pearson, 95 %).</p>",
-                     _table(["c_Tf", "valid drops", "backward", "dry whip", "irregular", "invalid",
+                     _table([name, "valid drops", "backward", "dry whip", "irregular", "invalid",
                              "P(backward)", "95 % low", "95 % high", "P(dry whip)", "95 % low",
                              "95 % high"], p[cols].values.tolist()),
-                     _figure(figure_png(plot_backward_probability(df)),
-                             "Probability of backward whirl against c_Tf (exact binomial intervals)"),
-                     _figure(figure_png(plot_force_distribution(df, window=0)),
+                     _figure(figure_png(plot_backward_probability(df, by=key)),
+                             f"Probability of backward whirl against {html.escape(name)} (exact "
+                             "binomial intervals)"),
+                     _figure(figure_png(plot_force_distribution(df, window=0, by=key)),
                              "Distribution of the first-window maximum normal force")]
-        body += ["<h2>Whirl and force against c_Tf</h2>",
-                 _figure(figure_png(plot_whirl_vs_ctf(df)), "Whirl speed All/Steady against c_Tf "
-                         "(cf. paper Fig 3)"),
-                 _figure(figure_png(plot_max_force_vs_ctf(df)), "Windowed maximum normal force "
-                         "against c_Tf with the rated dynamic load (cf. paper Fig 6)")]
+        paper = " (cf. paper Fig 3)" if key == CTF else ""
+        paper6 = " (cf. paper Fig 6)" if key == CTF else ""
+        body += [f"<h2>Whirl and force against {html.escape(name)}</h2>",
+                 _figure(figure_png(plot_whirl_by(df, by=key)),
+                         f"Whirl speed All/Steady against {html.escape(name)}{paper}"),
+                 _figure(figure_png(plot_max_force_by(df, by=key)), "Windowed maximum normal "
+                         f"force against {html.escape(name)} with the rated dynamic load{paper6}")]
     keys = [c for c in ("case_index", "case_id", *spec["grid"], *spec["random"], "termination",
                         "whirl_direction", "whirl_kind", "transition_time_s", "max_normal_force_N",
                         "max_normal_force_over_C", "status") if c in df]

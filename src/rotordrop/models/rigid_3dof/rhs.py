@@ -14,8 +14,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ...bearing.layout import R_Q_LIMIT, R_SG_LIMIT
-from ...bearing.loads import pair_forces, row_forces_sjovall
 from ..common.layout import (
     MD_AC,
     MD_AX,
@@ -96,12 +94,10 @@ from ..common.physics import (
     coulomb_slip_force,
     face_slip_velocity,
     lateral_acceleration_model_a,
-    polar_kinematics,
-    ring_friction_torque,
-    sliding_velocity,
     sopanen_damped_force,
     unbalance_force,
 )
+from ..common.station import station
 from ..common.stick import solve_stick
 
 
@@ -132,46 +128,24 @@ def evaluate(
     c = p[P_CLEAR]
     lateral_face = p[P_FACE_LATERAL] == 1.0
 
-    # ---- kinematics (model.md Eq. 1.2) -------------------------------------------------
-    r, nx, ny, rdot, r_ad = polar_kinematics(x, yy, vx, vy)  # r_ad = r α̇
+    # ---- the AB station: kinematics, bearing forces, ring torques (model.md §1-§5, §7) --------
+    da = -(y[S_Z] + p[P_GAP_A])
+    da_c = da if da > 0.0 else 0.0
+    (nx, ny, r, rdot, _, alpha_dot, dv, Fn, Fn_el, kr, qmax, T_run, T_break, valid,
+     Fz_el) = station(x, yy, vx, vy, Om, bd, mode[MD_RING] == 0, True, da_c, True, R_j, R_i, c,
+                      p[P_C_D], p[P_CTF], p[P_BREAKAWAY], p[P_PAIR] == 1.0, p, P_ROW)
     tx = -ny
     ty = nx
-    alpha_dot = r_ad / r if r > 1e-3 * c else 0.0
-
-    # ---- contact deflections and bearing forces (model.md §3, §4, Eq. 4.12) ---------------
     dr = r - c
-    da = -(y[S_Z] + p[P_GAP_A])
     dr_c = dr if dr > 0.0 else 0.0
-    da_c = da if da > 0.0 else 0.0
-    Fn_el = 0.0
-    Fz_el = 0.0
-    frA = 0.0
-    faA = 0.0
-    frB = 0.0
-    faB = 0.0
-    qmax = 0.0
-    if dr_c > 0.0 or da_c > 0.0:
-        if p[P_PAIR] == 1.0:
-            Fn_el, fz, frA, faA, frB, faB, qmax = pair_forces(dr_c, da_c, p, P_ROW, 0)
-        else:
-            frA, faA, qmax = row_forces_sjovall(dr_c, da_c, p, P_ROW)
-            Fn_el = frA
-            fz = faA
-        # The end face transmits axial force only while it touches, and only as a push.
-        Fz_el = fz if (da_c > 0.0 and fz > 0.0) else 0.0
-    Fn, kr = sopanen_damped_force(Fn_el, dr_c, rdot, p[P_C_D])
     Fz, ka = sopanen_damped_force(Fz_el, da_c, -vz, p[P_C_D])
-    valid = 1.0
-    if qmax > p[P_ROW + R_Q_LIMIT] or dr_c > p[P_ROW + R_SG_LIMIT]:
-        valid = 0.0
 
     # ---- external forces ------------------------------------------------------------------
     Fux, Fuy = unbalance_force(p[P_U], Om, y[S_TH] + p[P_U_PHASE])
     Fu_t = Fux * tx + Fuy * ty
     G = p[P_GYRO] * Om
 
-    # ---- friction: velocities, normal loads, ring drag ----------------------------------------
-    dv = sliding_velocity(r_ad, R_j, Om, R_i, bd)
+    # ---- friction: velocities, normal loads -------------------------------------------------------
     ve = face_slip_velocity(R_e, Om, bd)
     in_radial = mode[MD_RC] == 1 and Fn > 0.0
     in_axial = mode[MD_AC] == 1 and Fz > 0.0
@@ -179,11 +153,6 @@ def evaluate(
     if lateral_face and Fz > 0.0:
         N_cyl = Fn + Fz  # literal reading: face friction acts like cylinder friction
         in_radial = True
-    # Each row carries its own share of the damped load (Palmgren per row, model.md §7.1).
-    scale = Fn / Fn_el if Fn_el > 0.0 else 0.0
-    T_run = ring_friction_torque(
-        p[P_CTF], bd, frA * scale, faA, frB * scale, faB, p[P_PAIR], p, P_ROW
-    )
 
     # ---- unknowns λ = (F_f, T_e, T_r) and the stick system (model.md §6.2, §7.3) ----------------
     A = work[0:9].reshape((3, 3))
@@ -226,11 +195,6 @@ def evaluate(
     # Stick margins: bound (with hysteresis) minus the stick force; negative means slip.
     o[O_G_CYL] = mu_s * N_cyl * (1.0 + hyst) - abs(Ff)
     o[O_G_FACE] = mu_s * Fz * R_e * (1.0 + hyst) - abs(Te)
-    T_break = 0.0
-    if ring == 0:
-        T_break = p[P_BREAKAWAY] * ring_friction_torque(
-            p[P_CTF], 0.0, frA * scale, faA, frB * scale, faB, p[P_PAIR], p, P_ROW
-        )
     o[O_G_RING] = T_break * (1.0 + hyst) - abs(Tr)
 
     # ---- axial friction at the cylinder (model.md §6.3) ---------------------------------------

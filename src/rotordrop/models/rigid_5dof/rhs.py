@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ...bearing.layout import R_Q_LIMIT, R_SG_LIMIT, ROW_SIZE
-from ...bearing.loads import pair_forces, row_forces_sjovall
+from ...bearing.layout import ROW_SIZE
 from ..common.layout import (
     O_AD,
     O_AD_L,
@@ -64,11 +63,9 @@ from ..common.layout import (
 from ..common.physics import (
     coulomb_slip_force,
     face_slip_velocity,
-    polar_kinematics,
-    ring_friction_torque,
-    sliding_velocity,
     sopanen_damped_force,
 )
+from ..common.station import station
 from ..common.stick import solve_stick
 from .layout import (
     B_AL,
@@ -167,57 +164,21 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
 
 
 @njit(cache=True, error_model="numpy")
-def _bearing_load(
-    dr: float, da: float, p: np.ndarray, row: int, pair: bool,
-) -> tuple[float, float, float, float, float, float, float]:
-    if dr <= 0.0 and da <= 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    if pair:
-        return pair_forces(dr, da, p, row, 0)
-    fr, fa, q = row_forces_sjovall(dr, da, p, row)
-    return fr, fa, fr, fa, 0.0, 0.0, q
-
-
-@njit(cache=True, error_model="numpy")
 def _bearing(
     k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, h: float, active: bool, da_c: float,
     ax_at: int, Om: float,
 ):
-    """Kinematics, bearing forces and ring torques of AB ``k`` (0 upper, 1 lower)."""
-    R_i = p[PB_R_I] if k == 0 else p[PB_R_I_L]
-    c = p[PB_CLEAR] if k == 0 else p[PB_CLEAR_L]
-    row = PB_ROW + k * ROW_SIZE
+    """The station of AB ``k`` (0 upper, 1 lower) at signed height h: its parameters and
+    states, handed to the one station function of every model."""
+    up = k == 0
     x, yy, vx, vy = ab_point(y, h)
-    r, nx, ny, rdot, r_ad = polar_kinematics(x, yy, vx, vy)
-    ad = r_ad / r if r > 1e-3 * c else 0.0
-    bd = y[B_BD] if k == 0 else y[B_BD_L]
-    dv = sliding_velocity(r_ad, p[PB_R_J], Om, R_i, bd)
-    fn = 0.0
-    Fn = 0.0
-    kr = 0.0
-    q = 0.0
-    T_run = 0.0
-    T_brk = 0.0
-    valid = 1.0
-    fz_el = 0.0
-    if active:
-        dr = r - c
-        dr_c = dr if dr > 0.0 else 0.0
-        da_k = da_c if k == ax_at else 0.0
-        pr = p[PB_PAIR] if k == 0 else p[PB_PAIR_L]
-        fn, fz, frA, faA, frB, faB, q = _bearing_load(dr_c, da_k, p, row, pr == 1.0)
-        if k == ax_at and da_c > 0.0 and fz > 0.0:
-            fz_el = fz
-        Fn, kr = sopanen_damped_force(fn, dr_c, rdot, p[PB_C_D] if k == 0 else p[PB_C_D_L])
-        if q > p[row + R_Q_LIMIT] or dr_c > p[row + R_SG_LIMIT]:
-            valid = 0.0
-        scale = Fn / fn if fn > 0.0 else 0.0
-        ctf = p[PB_CTF] if k == 0 else p[PB_CTF_L]
-        T_run = ring_friction_torque(ctf, bd, frA * scale, faA, frB * scale, faB, pr, p, row)
-        if (mode[MB_RING] if k == 0 else mode[MB_RING_L]) == 0:
-            br = p[PB_BREAKAWAY] if k == 0 else p[PB_BREAKAWAY_L]
-            T_brk = br * ring_friction_torque(ctf, 0.0, frA * scale, faA, frB * scale, faB, pr, p,
-                                              row)
+    (nx, ny, r, rdot, _, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el) = station(
+        x, yy, vx, vy, Om, y[B_BD] if up else y[B_BD_L],
+        (mode[MB_RING] if up else mode[MB_RING_L]) == 0, active, da_c, k == ax_at, p[PB_R_J],
+        p[PB_R_I] if up else p[PB_R_I_L], p[PB_CLEAR] if up else p[PB_CLEAR_L],
+        p[PB_C_D] if up else p[PB_C_D_L], p[PB_CTF] if up else p[PB_CTF_L],
+        p[PB_BREAKAWAY] if up else p[PB_BREAKAWAY_L],
+        (p[PB_PAIR] if up else p[PB_PAIR_L]) == 1.0, p, PB_ROW + k * ROW_SIZE)
     return nx, ny, r, rdot, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el
 
 
