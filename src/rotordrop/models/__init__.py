@@ -16,9 +16,15 @@ if TYPE_CHECKING:  # the registry itself loads without numba (case checks use it
 
 # name → module that defines ``MODEL`` (a ModelSpec); importing it binds the kernels.
 REGISTRY: dict[str, str] = {
-    "rigid_3dof": "rotordrop.models.rigid_3dof",
-    "rigid_5dof": "rotordrop.models.rigid_5dof",
+    "rigid_3dof": "rotordrop.models.rigid_3dof.binding",
+    "rigid_5dof": "rotordrop.models.rigid_5dof.binding",
     "jeffcott": "rotordrop.models.jeffcott",
+}
+# Models that run from case files: name → module with the packer (parameters, initial_state,
+# initial_mode, absolute_tolerances, STATE_FIELDS, MODE_FIELDS, N_ERR); light, no numba.
+PACKERS: dict[str, str] = {
+    "rigid_3dof": "rotordrop.models.rigid_3dof.pack",
+    "rigid_5dof": "rotordrop.models.rigid_5dof.pack",
 }
 ALIASES: dict[str, str] = {"A": "rigid_3dof", "B": "rigid_5dof"}
 
@@ -46,3 +52,12 @@ def canonical_name(name: str) -> str:
 def get_model(name: str) -> ModelSpec:
     """The registered model ``name`` (its module is imported on first use)."""
     return importlib.import_module(REGISTRY[canonical_name(name)]).MODEL
+
+
+def get_packer(name: str):
+    """The packer module of model ``name`` (a model that runs from case files)."""
+    name = canonical_name(name)
+    if name not in PACKERS:
+        raise ValueError(f"model {name!r} does not run from case files; those that do: "
+                         f"{', '.join(sorted(PACKERS))}")
+    return importlib.import_module(PACKERS[name])

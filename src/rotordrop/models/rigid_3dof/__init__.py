@@ -1,40 +1,5 @@
-"""Model A: the rotor tilts about its centre of mass; the AB-plane point (x, y), the axial
-position z, the spin and the inner-ring angle are its degrees of freedom (one auxiliary bearing
-with its end face)."""
-
-from __future__ import annotations
-
-from ...solver.contract import ModelTag, bind, wiring
-from .. import ModelSpec
-from ..common import layout as L
-from .events import (
-    apply_event,
-    contact_event_rates,
-    contact_event_scales,
-    event_values,
-    settle_modes,
-    turn_slip,
-)
-from .rhs import evaluate
-
-WIRING = wiring(
-    reads=(L.O_TCONTACT, L.O_IN_CONTACT, L.O_IN_RC, L.O_FN),
-    peak_obs=L.PEAK_OBS,
-    contact_events=L.CONTACT_EVENTS,
-    channels=((L.MD_RC, L.O_FN, L.O_QMAX, L.ST_NRC),
-              (L.MD_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
-              (-1, L.O_FN_L, L.O_QMAX_L, L.ST_NRC_L)),
-    validity=((L.O_VALID, L.ST_T_INV),),
-)
-TAG = ModelTag("rigid_3dof")
-bind(TAG, WIRING, rhs=evaluate, events=event_values, event_rates=contact_event_rates,
-     event_scales=contact_event_scales, apply_event=apply_event, turn_slip=turn_slip,
-     settle=settle_modes)
-
-MODEL = ModelSpec(
-    name="rigid_3dof",
-    tag=TAG,
-    wiring=WIRING,
-    n_work=L.N_WORK,
-    description="rigid rotor tilting about its centre of mass, one AB (Sun et al. 2021, model A)",
-)
+"""Model A, ``rigid_3dof``: the rotor tilts about its centre of mass; the AB-plane point, the
+axial position, the spin and the inner-ring angle are its degrees of freedom (one AB with its
+end face). ``pack`` turns a Config into its arrays, ``rhs`` and ``events`` are its compiled
+functions, ``binding`` binds them to the solver (importing it compiles nothing, but loads
+numba)."""

@@ -1,0 +1,38 @@
+"""The binding of this model to the solver's contract, its wiring and its registry entry."""
+
+from __future__ import annotations
+
+from ...solver.contract import ModelTag, bind, wiring
+from .. import ModelSpec
+from ..common import layout as L
+from .events import (
+    apply_event,
+    contact_event_rates,
+    contact_event_scales,
+    event_values,
+    settle_modes,
+    turn_slip,
+)
+from .rhs import evaluate
+
+WIRING = wiring(
+    reads=(L.O_TCONTACT, L.O_IN_CONTACT, L.O_IN_RC, L.O_FN),
+    peak_obs=L.PEAK_OBS,
+    contact_events=L.CONTACT_EVENTS,
+    channels=((L.MD_RC, L.O_FN, L.O_QMAX, L.ST_NRC),
+              (L.MD_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
+              (-1, L.O_FN_L, L.O_QMAX_L, L.ST_NRC_L)),
+    validity=((L.O_VALID, L.ST_T_INV),),
+)
+TAG = ModelTag("rigid_3dof")
+bind(TAG, WIRING, rhs=evaluate, events=event_values, event_rates=contact_event_rates,
+     event_scales=contact_event_scales, apply_event=apply_event, turn_slip=turn_slip,
+     settle=settle_modes)
+
+MODEL = ModelSpec(
+    name="rigid_3dof",
+    tag=TAG,
+    wiring=WIRING,
+    n_work=L.N_WORK,
+    description="rigid rotor tilting about its centre of mass, one AB (Sun et al. 2021, model A)",
+)

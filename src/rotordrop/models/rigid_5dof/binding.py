@@ -1,0 +1,39 @@
+"""The binding of this model to the solver's contract, its wiring and its registry entry."""
+
+from __future__ import annotations
+
+from ...solver.contract import ModelTag, bind, wiring
+from .. import ModelSpec
+from ..common import layout as L
+from . import layout as LB
+from .events import (
+    apply_event_b,
+    contact_event_rates_b,
+    contact_event_scales_b,
+    event_values_b,
+    settle_modes_b,
+    turn_slip_b,
+)
+from .rhs import evaluate_b
+
+WIRING = wiring(
+    reads=(L.O_TCONTACT, L.O_IN_CONTACT, L.O_IN_RC, L.O_FN),
+    peak_obs=L.PEAK_OBS,
+    contact_events=L.CONTACT_EVENTS,
+    channels=((LB.MB_RC, L.O_FN, L.O_QMAX, L.ST_NRC),
+              (LB.MB_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
+              (LB.MB_RC_L, L.O_FN_L, L.O_QMAX_L, L.ST_NRC_L)),
+    validity=((L.O_VALID, L.ST_T_INV), (L.O_VALID_L, L.ST_T_INV_L)),
+)
+TAG = ModelTag("rigid_5dof")
+bind(TAG, WIRING, rhs=evaluate_b, events=event_values_b, event_rates=contact_event_rates_b,
+     event_scales=contact_event_scales_b, apply_event=apply_event_b, turn_slip=turn_slip_b,
+     settle=settle_modes_b)
+
+MODEL = ModelSpec(
+    name="rigid_5dof",
+    tag=TAG,
+    wiring=WIRING,
+    n_work=L.N_WORK,
+    description="free 5-DOF rigid rotor on an upper and a lower AB (Sun et al. 2021, model B)",
+)
