@@ -1,9 +1,11 @@
 """The layers of docs/architecture.md point one way: no module imports from a layer above its
-own (imports inside functions count too)."""
+own (imports inside functions count too, and so do strings that name a module: registries,
+lazy exports, ``importlib``)."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import rotordrop
@@ -38,7 +40,14 @@ def _layer(module: str) -> int:
     raise AssertionError(f"module {module!r} is in no layer of LAYERS")
 
 
+def _is_module(name: str) -> bool:
+    path = ROOT / name.replace(".", "/")
+    return path.with_suffix(".py").exists() or (path / "__init__.py").exists()
+
+
 def _imports():
+    """(module, imported module) for every import statement, and for every string that names a
+    module of the package (``importlib.import_module``, registries, lazy exports)."""
     for path in ROOT.rglob("*.py"):
         rel = path.relative_to(ROOT).with_suffix("")
         parts = list(rel.parts)
@@ -50,21 +59,28 @@ def _imports():
                 if node.level:
                     base = package[: len(package) - node.level + 1]
                     target = ".".join(base + ([node.module] if node.module else []))
-                    names = [a.name for a in node.names]
                 elif (node.module or "").startswith("rotordrop"):
                     target = node.module.removeprefix("rotordrop").lstrip(".")
-                    names = [a.name for a in node.names]
                 else:
                     continue
-                for name in names:
+                for a in node.names:
                     # ``from . import x`` names a module when x is one.
-                    sub = f"{target}.{name}" if target else name
-                    yield module, sub if (ROOT / sub.replace(".", "/")).exists() or (
-                        ROOT / (sub.replace(".", "/") + ".py")).exists() else (target or "__init__")
+                    sub = f"{target}.{a.name}" if target else a.name
+                    yield module, sub if _is_module(sub) else (target or "__init__")
             elif isinstance(node, ast.Import):
                 for a in node.names:
-                    if a.name.startswith("rotordrop."):
+                    if a.name == "rotordrop":
+                        yield module, "__init__"
+                    elif a.name.startswith("rotordrop."):
                         yield module, a.name.removeprefix("rotordrop.")
+            elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+                v = node.value
+                if re.fullmatch(r"rotordrop(\.\w+)+", v):
+                    yield module, v.removeprefix("rotordrop.")
+                elif re.fullmatch(r"\.\w+(\.\w+)*", v):
+                    sub = ".".join([*package, v[1:]])
+                    if _is_module(sub):
+                        yield module, sub
 
 
 def test_no_import_runs_up_the_layers():

@@ -4,11 +4,20 @@ integrator through the registry."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from rotordrop.models import get_model
 from rotordrop.models.jeffcott import ST_FIRST_CONTACT, ST_ONSETS, parameters, simulate
 from rotordrop.models.jeffcott import kernel as K
-from rotordrop.solver.layout import LG_OFF, LG_ON, ST_EVENTS, ST_STATUS, STATUS_RUNNING
+from rotordrop.solver.layout import (
+    LG_OFF,
+    LG_ON,
+    ST_EVENTS,
+    ST_FN_MAX,
+    ST_STATUS,
+    ST_T_CONTACT,
+    STATUS_RUNNING,
+)
 
 M, KS, ZETA = 10.0, 1e5, 0.2  # ω_n = 100 rad/s
 OMEGA, U = 150.0, 1e-4
@@ -35,6 +44,7 @@ def test_free_orbit_is_the_closed_form():
     r = np.hypot(s.y[late, K.S_X], s.y[late, K.S_Y])
     assert np.max(np.abs(r / amp - 1.0)) < 1e-6
     assert s.stats[ST_ONSETS] == 0 and s.stats[ST_EVENTS] == 0
+    assert s.stats[ST_FIRST_CONTACT] == -1.0  # never
 
 
 def test_rub_contacts_agree_with_the_geometry():
@@ -54,3 +64,45 @@ def test_rub_contacts_agree_with_the_geometry():
     assert np.all(np.diff(s.log[:, LG_ON]) > 0)
     ended = ~np.isnan(s.log[:, LG_OFF])
     assert np.all(s.log[ended, LG_OFF] >= s.log[ended, LG_ON])
+    # Friction only dissipates; the force the integrator watches is the normal force, and the
+    # time it counts in contact is the contacts' own.
+    on = s.o[:, K.O_FN] > 0.0
+    assert np.all(s.o[on, K.O_FF] * s.o[on, K.O_DV] <= 0.0) and np.any(s.o[on, K.O_FF] != 0.0)
+    assert s.stats[ST_FN_MAX] >= s.o[:, K.O_FN].max() > 0.0
+    assert s.peak[:, 0].max() >= s.o[:, K.O_FN].max()
+    logged = np.nansum(np.where(ended, s.log[:, LG_OFF], s.t_end) - s.log[:, LG_ON])
+    assert s.stats[ST_T_CONTACT] == pytest.approx(logged, rel=0.05)
+
+
+def test_a_start_in_contact_is_a_contact_at_zero():
+    from rotordrop.models.jeffcott import MODEL, MODEL_STATS0
+    from rotordrop.solver.run import solve
+
+    amp = U * OMEGA**2 / abs(KS - M * OMEGA**2)
+    p = _p(clearance_m=0.5 * amp)
+    s = solve(MODEL.tag, [0.6 * amp, 0.0, 0.0, 0.0, 0.0], [1, 1], p, 0.01, n_obs=K.N_OBS,
+              n_event=K.N_EVENT, n_work=1, model_stats=MODEL_STATS0, n_error_states=4,
+              h_max=1e-4)
+    assert s.stats[ST_ONSETS] >= 1
+    assert s.log[0, LG_ON] == 0.0
+
+
+def test_ring_friction_opposes_the_journal_surface():
+    # In contact, sliding forward (dv > 0): the friction the ring puts on the rotor has a
+    # tangential component against the sliding, and none along the normal.
+    amp = U * OMEGA**2 / abs(KS - M * OMEGA**2)
+    y = np.array([1.01 * 0.5 * amp, 0.0, 0.0, 0.0, 0.0])
+    mode = np.array([1, 1], dtype=np.int64)
+    dy = {}
+    o = np.zeros(K.N_OBS)
+    for mu in (0.0, 0.3):
+        d = np.zeros(K.N_STATE)
+        K.rhs(0.0, y, mode, _p(clearance_m=0.5 * amp, friction_coefficient=mu), d, o,
+              np.zeros(1))
+        dy[mu] = d
+    assert o[K.O_DV] > 0.0 and o[K.O_FN] > 0.0
+    extra = (dy[0.3] - dy[0.0]) * M  # the friction force on the rotor
+    n = y[:2] / np.hypot(*y[:2])
+    t = np.array([-n[1], n[0]])
+    assert extra[K.S_VX:K.S_VY + 1] @ t == pytest.approx(-0.3 * o[K.O_FN], rel=1e-12)
+    assert abs(extra[K.S_VX:K.S_VY + 1] @ n) < 1e-9 * o[K.O_FN]

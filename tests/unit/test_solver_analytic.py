@@ -21,7 +21,7 @@ def _oscillator(h: float, t_end: float = 1.0, dt_out: float = 0.01):
     # A tolerance this loose accepts every step at the cap: the steps are h, as for a fixed-step
     # method, and the error is the method's own.
     return solve(am.OSCILLATOR, [1.0, 0.0], [0], np.array([OMEGA]), t_end,
-                 n_obs=am.N_OBS, n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e3, atol=1e3,
+                 n_obs=am.N_OBS, n_event=1, model_stats=np.zeros(am.N_MODEL_STATS), rtol=1e3, atol=1e3,
                  h_max=h, first_step=h, dt_out=dt_out)
 
 
@@ -46,11 +46,15 @@ def test_dense_output_between_steps():
         e.append(np.max(np.abs(s.y[:, 0] - np.cos(OMEGA * s.t))))
     assert e[0] < 1e-5
     assert e[0] / e[1] > 2**4
+    # The peak-hold channel |x| holds the largest |x| since the last sample: never below the
+    # sample, and the amplitude 1 at the turning points.
+    assert np.all(s.peak[:, 0] >= np.abs(s.y[:, 0]) - 1e-15)
+    assert s.peak[:, 0].max() == pytest.approx(1.0, abs=1e-9)
 
 
 def _ball(t_end: float):
     return solve(am.BALL, [Z0, 0.0], [0], np.array([G, E]), t_end, n_obs=am.N_OBS,
-                 n_event=1, n_model_stats=am.N_MODEL_STATS, rtol=1e-10, atol=1e-12, h_max=0.01,
+                 n_event=1, model_stats=np.zeros(am.N_MODEL_STATS), rtol=1e-10, atol=1e-12, h_max=0.01,
                  dt_out=1e-3)
 
 
@@ -102,3 +106,36 @@ def test_case_files_take_the_registry_names():
     by_letter = base.with_overrides({"model": "B"})
     assert by_name.model == "B"
     assert case_id_of(by_name) == case_id_of(by_letter)  # the name given does not change the hash
+
+
+def test_an_edited_model_is_a_new_model(tmp_path):
+    from rotordrop.solver.contract import code_digest, wiring
+
+    src = tmp_path / "user_model.py"
+    src.write_text("def rhs(t, y, mode, p, dy, o, work):\n    dy[0] = -y[0]\n")
+    import importlib.util
+
+    def load():
+        spec = importlib.util.spec_from_file_location("user_model", src)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return {"rhs": mod.rhs}
+
+    d0 = code_digest(load(), am.WIRING)
+    assert code_digest(load(), am.WIRING) == d0
+    src.write_text("def rhs(t, y, mode, p, dy, o, work):\n    dy[0] = -2.0 * y[0]\n")
+    assert code_digest(load(), am.WIRING) != d0  # its source changed
+    other = wiring(reads=(0, 1, 2, 3), peak_obs=(0,), contact_events=(), channels=(),
+                   validity=((am.O_VALID, am.ST_VALID),))
+    assert code_digest(load(), other) != code_digest(load(), am.WIRING)  # its wiring changed
+
+
+def test_a_name_is_one_model_per_process():
+    functions = dict(rhs=am.ball_rhs, events=am.ball_events, event_rates=am.no_rates,
+                     event_scales=am.no_scales, apply_event=am.ball_bounce, turn_slip=am.no_turn,
+                     settle=am.no_settle)
+    again = ModelTag("test_bouncing_ball")
+    bind(again, am.WIRING, **functions)  # the same code: the same model
+    assert again.numba_type is am.BALL.numba_type
+    with pytest.raises(TypeError, match="bound already with other code"):
+        bind(ModelTag("test_bouncing_ball"), am.WIRING, **(functions | {"rhs": am.oscillator_rhs}))

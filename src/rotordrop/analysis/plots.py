@@ -324,6 +324,10 @@ def plot_force_distribution(table: Any, ax=None, window: int = 0, by: str = CTF)
     return ax
 
 
+# The names these had while studies were drawn against c_Tf only.
+plot_whirl_vs_ctf = plot_whirl_by
+plot_max_force_vs_ctf = plot_max_force_by
+
 PLOT_KINDS = {
     "orbit": plot_orbit,
     "normal-force": plot_normal_force,

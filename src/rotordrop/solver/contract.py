@@ -22,6 +22,9 @@ The functions (all arrays flat float64, ``mode`` int64; each fills its outputs i
 ``settle(model, t, y, mode, p, dy, o, work)``
     make the modes consistent at (t, y) (used once at the start).
 
+``work`` is the model's scratch space (``ModelSpec.n_work`` entries): it lives as long as the
+run, but what it holds between two calls is not the model's to rely on.
+
 The wiring (:class:`Wiring`) says which observables the integrator reads: the step cap's
 contact period, the contact flags, the force the force stop watches, the validity flags, the
 peak-hold channels and the contact-log channels.
@@ -29,6 +32,9 @@ peak-hold channels and the contact-log channels.
 
 from __future__ import annotations
 
+import hashlib
+import inspect
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -46,11 +52,16 @@ from numba.extending import (
 
 
 class ModelType(types.Type):
-    """The Numba type of one model: the integrator is specialised (and cached) per model."""
+    """The Numba type of one model: the integrator is specialised (and cached) per model.
 
-    def __init__(self, model_name: str) -> None:
+    Its name carries a digest of the model's code and wiring (see :func:`bind`): Numba's cache
+    of the integrator is keyed by its argument types and checked only against the integrator's
+    own source file, so without the digest an edited model would run its old compiled code."""
+
+    def __init__(self, model_name: str, digest: str) -> None:
         self.model_name = model_name
-        super().__init__(name=f"rotordrop.Model({model_name})")
+        self.digest = digest
+        super().__init__(name=f"rotordrop.Model({model_name}@{digest})")
 
 
 register_model(ModelType)(models.OpaqueModel)
@@ -62,13 +73,14 @@ def _unbox_model(typ, obj, c):
 
 
 class ModelTag:
-    """The value a kernel receives for a model (it carries nothing but its type)."""
+    """The value a kernel receives for a model (it carries nothing but its type, set by
+    :func:`bind`)."""
 
     __slots__ = ("name", "numba_type", "wiring")
 
     def __init__(self, name: str) -> None:
         self.name = name
-        self.numba_type = ModelType(name)
+        self.numba_type: ModelType | None = None  # set by bind()
         self.wiring: Wiring | None = None  # set by bind()
 
     def __repr__(self) -> str:
@@ -77,6 +89,8 @@ class ModelTag:
 
 @typeof_impl.register(ModelTag)
 def _typeof_model(val: ModelTag, c) -> ModelType:
+    if val.numba_type is None:
+        raise TypeError(f"model {val.name!r} is not bound (rotordrop.solver.contract.bind)")
     return val.numba_type
 
 
@@ -185,21 +199,67 @@ def wiring_of(model):
 CONTRACT = ("rhs", "events", "event_rates", "event_scales", "apply_event", "turn_slip", "settle")
 
 
-def bind(tag: ModelTag, wiring: Wiring, **functions) -> None:
+# The shared physics every model may call: an edit there recompiles every model's kernel.
+_SHARED = ("models/common", "bearing")
+_ROOT = Path(__file__).resolve().parents[1]
+# name → (digest, type) of the models bound in this process.
+_NAMES: dict[str, tuple[str, ModelType]] = {}
+
+
+def code_digest(functions: dict, wiring: Wiring, depends_on: tuple = ()) -> str:
+    """A digest of what a model's compiled kernel is made of: the source files of its bound
+    functions, of the shared physics (``models/common``, ``bearing``) and of ``depends_on``
+    (other files its functions call into), which function plays which part, and its wiring."""
+    h = hashlib.sha256()
+    files = {Path(inspect.getsourcefile(getattr(f, "py_func", f))).resolve()
+             for f in functions.values()}
+    for folder in _SHARED:
+        files.update((_ROOT / folder).glob("*.py"))
+    files.update(Path(f).resolve() for f in depends_on)
+    for path in sorted(files):
+        h.update(str(path.relative_to(_ROOT) if path.is_relative_to(_ROOT) else path.name)
+                 .encode())
+        h.update(path.read_bytes())
+    for role in sorted(functions):  # which function plays which part
+        f = getattr(functions[role], "py_func", functions[role])
+        h.update(f"{role}={f.__module__}.{f.__qualname__};".encode())
+    for a in wiring:
+        h.update(np.ascontiguousarray(a, dtype=np.int64).tobytes())
+        h.update(b"|")
+    return h.hexdigest()[:16]
+
+
+def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), **functions) -> None:
     """Make the contract's names mean ``functions`` (compiled, the contract's arguments less
     ``model``) for the model ``tag`` in compiled code, and ``wiring_of(model)`` its wiring.
     Every name of ``CONTRACT`` is needed.
 
     The wiring's arrays become constants of the compiled integrator (Numba freezes the arrays a
-    compiled function closes over), so its loops over channels have fixed trip counts."""
+    compiled function closes over), so its loops over channels have fixed trip counts. The
+    model's type carries :func:`code_digest`, so an edited model is compiled anew rather than
+    served from the cache; ``depends_on`` names further source files its functions call into.
+    A name is bound once per process: binding it again with other code is refused (restart the
+    interpreter), with the same code it is the same model."""
     missing = set(CONTRACT) - set(functions)
     extra = set(functions) - set(CONTRACT)
     if missing or extra:
         raise TypeError(f"bind({tag.name!r}): missing {sorted(missing)}, unknown {sorted(extra)}")
     if tag.wiring is not None:
         raise TypeError(f"bind({tag.name!r}): the model is bound already")
+    digest = code_digest(functions, wiring, depends_on)
+    known = _NAMES.get(tag.name)
+    if known is not None and known[0] != digest:
+        raise TypeError(f"bind({tag.name!r}): a model of this name is bound already with other "
+                        "code or wiring in this process; restart the interpreter to use the new one")
     tag.wiring = wiring
-    T = tag.numba_type
+    if known is not None:
+        tag.numba_type = known[1]
+        for name in CONTRACT:
+            _BOUND[(name, known[1])] = functions[name]
+        return
+    T = ModelType(tag.name, digest)
+    tag.numba_type = T
+    _NAMES[tag.name] = (digest, T)
     for name in CONTRACT:
         _BOUND[(name, T)] = functions[name]
     w_arrays = tuple(np.ascontiguousarray(a, dtype=np.int64) for a in wiring)

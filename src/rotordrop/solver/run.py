@@ -12,6 +12,7 @@ import numpy as np
 from .contract import ModelTag
 from .integrator import Output, PeakMemory, State, integrate, start
 from .layout import (
+    CS_COUNT,
     CS_LAST_ROW,
     CS_ON,
     CS_OPEN,
@@ -71,7 +72,7 @@ def solve(
     n_obs: int,
     n_event: int,
     n_work: int = 0,
-    n_model_stats: int = 0,
+    model_stats: np.ndarray | None = None,
     rtol: float = 1e-8,
     atol: float | np.ndarray = 1e-10,
     n_error_states: int | None = None,
@@ -90,8 +91,11 @@ def solve(
     """Integrate ``model`` (a bound :class:`~.contract.ModelTag`) from (0, y0) in mode ``mode0``
     to ``t_end``.
 
-    ``n_model_stats`` statistics of the model's own follow the solver's; those its wiring names
-    as first-invalid times start at −1. ``dt_out`` defaults to t_end / 1000.
+    ``model_stats``: the initial values of the model's own statistics, which follow the solver's
+    (a first-time statistic starts at −1); it must be as long as the model writes (the kernel
+    does not check its indices). Those the wiring names as first-invalid times start at −1.
+    A contact flag already set in ``mode0`` is a contact at t = 0: counted and logged.
+    ``dt_out`` defaults to t_end / 1000.
     """
     wiring = model.wiring
     if wiring is None:
@@ -114,7 +118,12 @@ def solve(
     sv[SV_F_STOP] = force_stop
     sv[SV_STOP_INVALID] = 1.0 if stop_out_of_validity else 0.0
     atol_v = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
-    stats = np.zeros(N_SOLVER_STAT + n_model_stats)
+    own = np.zeros(0) if model_stats is None else np.asarray(model_stats, dtype=np.float64)
+    stats = np.concatenate([np.zeros(N_SOLVER_STAT), own])
+    used = np.concatenate([wiring.valid_stat, wiring.channel_onset_stat])
+    if used.size and used.max() >= stats.size:
+        raise ValueError(f"model_stats has {own.size} entries; the wiring names statistic "
+                         f"{used.max() - N_SOLVER_STAT} of the model's")
     stats[wiring.valid_stat] = -1.0
     n_peak = wiring.peak_obs.size
     n_ch = wiring.channel_slot.size
@@ -144,6 +153,14 @@ def solve(
     )
     mem = PeakMemory(np.zeros(n), np.zeros((7, n)), np.zeros_like(mode), np.zeros(4 + 2 * n_peak))
     start(model, 0.0, st, p)
+    for ch, slot in enumerate(wiring.channel_slot):
+        if slot >= 0 and mode[slot] == 1:
+            stats[wiring.channel_onset_stat[ch]] += 1.0
+            cstate[ch, CS_OPEN] = 1.0
+            cstate[ch, CS_ON] = 0.0
+            cstate[ch, CS_PEAK] = abs(st.o[wiring.channel_force[ch]])
+            cstate[ch, CS_QMAX] = abs(st.o[wiring.channel_secondary[ch]])
+        cstate[ch, CS_COUNT] = stats[wiring.channel_onset_stat[ch]]
     t = 0.0
     while t < t_end and stats[ST_STATUS] == STATUS_RUNNING:
         t_before = t

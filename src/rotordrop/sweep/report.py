@@ -42,8 +42,10 @@ def sweep_report_html(folder: str | Path) -> str:
     ]))
     # Every grid key that takes more than one value gets the study figures by that key (c_Tf
     # first: the paper's), and a random study its probability of backward whirl by that key.
-    swept = sorted((k for k in spec["grid"] if k in df and df[k].nunique() > 1),
-                   key=lambda k: (k != CTF, k))
+    keys = {k for k in spec["grid"] if k in df and df[k].nunique() > 1}
+    if CTF in df and df[CTF].nunique() > 1:
+        keys.add(CTF)  # drawn for a random c_Tf too, as always
+    swept = sorted(keys, key=lambda k: (k != CTF, k))
     for key in swept:
         name = "c_Tf" if key == CTF else key
         if spec["random"]:

@@ -202,6 +202,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     t reached, final state, kernel wall time)."""
     model = get_model(cfg.model)
     w = model.wiring
+    room = L.log_room(w.channel_slot.size)  # log rows one step can write
     p = pack_parameters(cfg)
     y = initial_state(cfg)
     mode = initial_mode(y, p, cfg.initial_state.inner_ring_speed_rad_s, cfg.model)
@@ -284,7 +285,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             sink.append_log(log_values(clog[:done]))
             clog[: n_log - done] = clog[done:n_log].copy()
             ptr[L.PTR_LOG_BASE] += done
-        elif not final and clog.shape[0] - n_log <= L.LOG_ROOM:
+        elif not final and clog.shape[0] - n_log <= room:
             # Thousands of contacts within two steps (chatter): the log grows rather than hand
             # over rows that may still change, or stall the run.
             clog = np.concatenate([clog, np.full_like(clog, np.nan)])
@@ -322,7 +323,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
                 interrupt.check()
                 if (cap - (ptr[L.PTR_NEXT] - ptr[L.PTR_BASE]) < reserve + lookback
                         or clog.shape[0] - (ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
-                        < max(clog.shape[0] // 2, L.LOG_ROOM + 1)):
+                        < max(clog.shape[0] // 2, room + 1)):
                     flush(t)
                 status = int(stats[L.ST_STATUS])
                 if status != L.STATUS_RUNNING:

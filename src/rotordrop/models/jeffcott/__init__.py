@@ -11,9 +11,10 @@ from ...solver.layout import N_SOLVER_STAT
 from .. import ModelSpec
 from . import kernel as K
 
-# The model's own statistics, after the solver's.
+# The model's own statistics, after the solver's, and their initial values (a first time
+# starts at −1: not yet).
 ST_ONSETS, ST_FIRST_CONTACT, ST_FIRST_INVALID = range(N_SOLVER_STAT, N_SOLVER_STAT + 3)
-N_MODEL_STATS = 3
+MODEL_STATS0 = (0.0, -1.0, -1.0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -71,5 +72,5 @@ def simulate(p: np.ndarray, t_end_s: float, *, x0_m: float = 0.0, y0_m: float = 
 
     return solve(TAG, [x0_m, y0_m, 0.0, 0.0, 0.0], [0, 1], p, t_end_s,
                  n_obs=K.N_OBS, n_event=K.N_EVENT, n_work=MODEL.n_work,
-                 n_model_stats=N_MODEL_STATS, rtol=rtol, atol=1e-12, n_error_states=4,
+                 model_stats=MODEL_STATS0, rtol=rtol, atol=1e-12, n_error_states=4,
                  dt_out=dt_out_s, h_max=max_step_s)

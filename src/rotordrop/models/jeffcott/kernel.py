@@ -97,7 +97,7 @@ def apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_onsets
         mode[MD_CONTACT] = 1 - mode[MD_CONTACT]
         if mode[MD_CONTACT] == 1:
             stats[st_onsets] += 1.0
-            if stats[st_onsets] == 1.0:
+            if stats[st_first] < 0.0:
                 stats[st_first] = t
             mode[MD_SLIP] = _slip_direction(y, p)
     else:
