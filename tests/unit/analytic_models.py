@@ -111,3 +111,68 @@ def bounce_times(z0: float, g: float, e: float, n: int) -> np.ndarray:
         t.append(t[-1] + 2.0 * v / g)
         v *= e
     return np.array(t)
+
+
+# ---- a ball on a linear spring floor: a contact event with a known contact phase ------------
+# Parameters: g, stiffness / mass (ω²), the drop height (the contact event's length scale).
+ST_ONSETS = N_SOLVER_STAT + 1
+SPRING_WIRING = wiring(reads=(O_PERIOD, O_IN, O_TIMED, O_FORCE), peak_obs=(O_FORCE,),
+                       contact_events=(0,), channels=((0, O_FORCE, O_FORCE, ST_ONSETS),),
+                       validity=((O_VALID, ST_VALID),))
+
+
+@njit(cache=True)
+def spring_rhs(t, y, mode, p, dy, o, work):
+    """z'' = −g, plus ω² (−z) per unit mass while in contact (force per unit mass)."""
+    f = p[1] * (-y[0]) if mode[0] == 1 else 0.0
+    dy[0] = y[1]
+    dy[1] = -p[0] + f
+    o[O_PERIOD] = 1.0 / p[1] if mode[0] == 1 else 0.0
+    o[O_IN] = float(mode[0])
+    o[O_TIMED] = float(mode[0])
+    o[O_FORCE] = f
+    o[O_X] = abs(y[0])
+    o[O_VALID] = 1.0
+
+
+@njit(cache=True)
+def spring_events(y, mode, p, o, g):
+    g[0] = -y[0] if mode[0] == 1 else y[0]  # ± the penetration, signed by the contact flag
+
+
+@njit(cache=True)
+def spring_rates(y, mode, p, gd):
+    gd[0] = -y[1] if mode[0] == 1 else y[1]
+
+
+@njit(cache=True)
+def spring_scales(p, scale):
+    scale[0] = p[2]
+
+
+@njit(cache=True)
+def spring_contact(ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
+    mode[0] = 1 - mode[0]
+    if mode[0] == 1:
+        stats[ST_ONSETS] += 1.0
+
+
+SPRING_BALL = ModelTag("test_spring_ball")
+bind(SPRING_BALL, SPRING_WIRING, rhs=spring_rhs, events=spring_events, event_rates=spring_rates,
+     event_scales=spring_scales, apply_event=spring_contact, turn_slip=no_turn, settle=no_settle)
+
+
+def spring_contacts(z0: float, g: float, w2: float, n: int):
+    """Onset, end, peak force (per unit mass) and peak time of the first n contacts of a ball
+    dropped from rest at z0 on a lossless linear spring floor (ω² = stiffness / mass)."""
+    w = np.sqrt(w2)
+    v0 = np.sqrt(2.0 * g * z0)  # impact speed; the contact returns it unchanged
+    a, b = g / w2, -v0 / w  # in contact z(τ) = −a + a cos ωτ + b sin ωτ
+    phi = np.arctan2(b, a)
+    duration = (2.0 * np.pi + 2.0 * phi) / w
+    t_peak = (np.pi + phi) / w
+    f_peak = w2 * (a + np.hypot(a, b))
+    first = np.sqrt(2.0 * z0 / g)
+    period = duration + 2.0 * v0 / g
+    on = first + period * np.arange(n)
+    return on, on + duration, np.full(n, f_peak), on + t_peak

@@ -139,3 +139,39 @@ def test_a_name_is_one_model_per_process():
     assert again.numba_type is am.BALL.numba_type
     with pytest.raises(TypeError, match="bound already with other code"):
         bind(ModelTag("test_bouncing_ball"), am.WIRING, **(functions | {"rhs": am.oscillator_rhs}))
+
+
+def test_contact_events_log_and_peaks_on_a_spring_floor():
+    # A lossless contact: every contact is the same half swing, known in closed form. Its
+    # onset and end are located events, its peak force a located peak, its length the
+    # integrator's counted contact time, and the step cap keeps the steps inside it short.
+    from rotordrop.solver.layout import (
+        LG_OFF,
+        LG_ON,
+        LG_PEAK,
+        LG_T_PEAK,
+        ST_FN_MAX,
+        ST_REPAIRS,
+        ST_T_CONTACT,
+    )
+
+    z0, w2 = 0.05, 1e6  # a 1 kHz floor
+    s = solve(am.SPRING_BALL, [z0, 0.0], [0], np.array([G, w2, z0]), 1.0, n_obs=am.N_OBS,
+              n_event=1, model_stats=np.zeros(2), rtol=1e-10, atol=1e-13, h_max=1e-3,
+              dt_out=1e-3, contact_fraction=0.05)
+    on, off, f_peak, t_peak = am.spring_contacts(z0, G, w2, 10)
+    n = int(s.stats[am.ST_ONSETS])
+    k = int(np.sum(on < 1.0))
+    assert n == k == s.log.shape[0] and s.stats[ST_REPAIRS] == 0
+    assert np.max(np.abs(s.log[:, LG_ON] - on[:k])) < 1e-9
+    ended = ~np.isnan(s.log[:, LG_OFF])
+    assert np.max(np.abs(s.log[ended, LG_OFF] - off[:k][ended])) < 1e-9
+    assert np.max(np.abs(s.log[:, LG_PEAK] / f_peak[:k] - 1.0)) < 1e-6
+    assert np.max(np.abs(s.log[:, LG_T_PEAK] - t_peak[:k])) < 1e-5 * (off[0] - on[0])
+    assert s.stats[ST_FN_MAX] == pytest.approx(f_peak[0], rel=1e-6)
+    # The peak of a 1 ms pulse between 1 ms samples is still held by the peak channel.
+    assert s.peak[:, 0].max() == pytest.approx(f_peak[0], rel=1e-6)
+    # The counted contact time is that of the steps that end in contact: each contact's first
+    # and last step can be counted whole or not at all, so it is exact to a step per contact.
+    inside = np.minimum(off[:k], 1.0) - on[:k]
+    assert abs(s.stats[ST_T_CONTACT] - inside.sum()) <= k * 1e-3

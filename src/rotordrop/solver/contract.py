@@ -199,8 +199,10 @@ def wiring_of(model):
 CONTRACT = ("rhs", "events", "event_rates", "event_scales", "apply_event", "turn_slip", "settle")
 
 
-# The shared physics every model may call: an edit there recompiles every model's kernel.
-_SHARED = ("models/common", "bearing")
+# The shared code every model's kernel is made of (the solver's own files, which Numba's cache
+# of the integrator does not follow beyond integrator.py, and the shared physics): an edit
+# there recompiles every model's kernel.
+_SHARED = ("solver", "models/common", "bearing")
 _ROOT = Path(__file__).resolve().parents[1]
 # name → (digest, type) of the models bound in this process.
 _NAMES: dict[str, tuple[str, ModelType]] = {}
@@ -208,7 +210,8 @@ _NAMES: dict[str, tuple[str, ModelType]] = {}
 
 def code_digest(functions: dict, wiring: Wiring, depends_on: tuple = ()) -> str:
     """A digest of what a model's compiled kernel is made of: the source files of its bound
-    functions, of the shared physics (``models/common``, ``bearing``) and of ``depends_on``
+    functions, of the solver and the shared physics (``solver``, ``models/common``,
+    ``bearing``) and of ``depends_on``
     (other files its functions call into), which function plays which part, and its wiring."""
     h = hashlib.sha256()
     files = {Path(inspect.getsourcefile(getattr(f, "py_func", f))).resolve()

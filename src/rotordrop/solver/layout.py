@@ -10,7 +10,8 @@ SOLVER_STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_rhs_evaluations", "right-hand-side evaluations"),
     ("n_events", "located events"),
     ("invalid_time_s", "time spent outside the bearing model's range"),
-    ("contact_time_s", "time spent in radial contact"),
+    ("contact_time_s", "time of the steps that end in radial contact (to a step per contact; "
+                       "the contact log has the exact times)"),
     (
         "status",
         "0 running, 1 max_steps, 2 step underflow, 3 NaN, 4 force limit, 5 invalid, 6 output buffer overrun",
