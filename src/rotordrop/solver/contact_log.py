@@ -53,19 +53,9 @@ def log_peak(
 
 @njit(cache=True, error_model="numpy")
 def log_contacts(
-    ch_slot: np.ndarray,
-    ch_force: np.ndarray,
-    ch_secondary: np.ndarray,
-    ch_onset: np.ndarray,
-    peak_obs: np.ndarray,
-    t: float,
-    mode: np.ndarray,
-    o: np.ndarray,
-    extra: np.ndarray,
-    ptr: np.ndarray,
-    clog: np.ndarray,
-    cstate: np.ndarray,
-    stats: np.ndarray,
+    ch_slot: np.ndarray, ch_force: np.ndarray, ch_secondary: np.ndarray, ch_onset: np.ndarray,
+    peak_obs: np.ndarray, t: float, mode: np.ndarray, o: np.ndarray, extra: np.ndarray,
+    ptr: np.ndarray, clog: np.ndarray, cstate: np.ndarray, stats: np.ndarray,
 ) -> None:
     """After a step: fold the step-end values (and ``extra``, the peak channels at an event in
     the step's own mode) into the open contacts, then open and close contacts whose flags
@@ -94,16 +84,8 @@ def log_contacts(
         if was_open and (not on or onsets > 0):
             # Ended here (or ended and began again within the step).
             if not log_row(
-                ch,
-                cstate[ch, CS_ON],
-                t,
-                cstate[ch, CS_PEAK],
-                cstate[ch, CS_T_PEAK],
-                cstate[ch, CS_QMAX],
-                ptr,
-                clog,
-                cstate,
-                stats,
+                ch, cstate[ch, CS_ON], t, cstate[ch, CS_PEAK], cstate[ch, CS_T_PEAK],
+                cstate[ch, CS_QMAX], ptr, clog, cstate, stats,
             ):
                 return
             cstate[ch, CS_OPEN] = 0.0
@@ -122,16 +104,8 @@ def log_contacts(
 
 @njit(cache=True, error_model="numpy")
 def log_row(
-    ch: int,
-    t_on: float,
-    t_off: float,
-    peak: float,
-    t_peak: float,
-    qmax: float,
-    ptr: np.ndarray,
-    clog: np.ndarray,
-    cstate: np.ndarray,
-    stats: np.ndarray,
+    ch: int, t_on: float, t_off: float, peak: float, t_peak: float, qmax: float, ptr: np.ndarray,
+    clog: np.ndarray, cstate: np.ndarray, stats: np.ndarray,
 ) -> bool:
     """Append one contact to the log (False, and the run's status set, if it has no room)."""
     row = ptr[PTR_LOG_NEXT] - ptr[PTR_LOG_BASE]

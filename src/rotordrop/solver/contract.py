@@ -124,15 +124,8 @@ def wiring(*, reads, peak_obs, contact_events, channels, validity) -> Wiring:
     ch = np.asarray(channels, dtype=np.int64).reshape(-1, 4)
     va = np.asarray(validity, dtype=np.int64).reshape(-1, 2)
     return Wiring(
-        arr(reads),
-        arr(peak_obs),
-        arr(contact_events),
-        ch[:, 0].copy(),
-        ch[:, 1].copy(),
-        ch[:, 2].copy(),
-        ch[:, 3].copy(),
-        va[:, 0].copy(),
-        va[:, 1].copy(),
+        arr(reads), arr(peak_obs), arr(contact_events), ch[:, 0].copy(), ch[:, 1].copy(),
+        ch[:, 2].copy(), ch[:, 3].copy(), va[:, 0].copy(), va[:, 1].copy(),
     )
 
 

@@ -57,18 +57,8 @@ def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.n
 
 @njit(cache=True, error_model="numpy")
 def rk_step(
-    model,
-    t: float,
-    y: np.ndarray,
-    f: np.ndarray,
-    h: float,
-    mode: np.ndarray,
-    p: np.ndarray,
-    K: np.ndarray,
-    ytmp: np.ndarray,
-    ynew: np.ndarray,
-    o: np.ndarray,
-    work: np.ndarray,
+    model, t: float, y: np.ndarray, f: np.ndarray, h: float, mode: np.ndarray, p: np.ndarray,
+    K: np.ndarray, ytmp: np.ndarray, ynew: np.ndarray, o: np.ndarray, work: np.ndarray,
 ) -> None:
     """One DP5 step: stages in K (K[0] = f), the fifth-order solution in ``ynew``.
 
@@ -92,12 +82,7 @@ def rk_step(
 
 @njit(cache=True, error_model="numpy")
 def error_norm(
-    K: np.ndarray,
-    h: float,
-    y: np.ndarray,
-    ynew: np.ndarray,
-    atol: np.ndarray,
-    rtol: float,
+    K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: np.ndarray, rtol: float,
     n_err: int,
 ) -> float:
     """RMS norm of the embedded error estimate over the error-controlled states."""

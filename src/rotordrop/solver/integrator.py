@@ -142,28 +142,10 @@ class PeakMemory(NamedTuple):
 
 @njit(cache=True, error_model="numpy")
 def _write_outputs(
-    model,
-    peak_obs: np.ndarray,
-    t0: float,
-    t1: float,
-    h: float,
-    y: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    out_y: np.ndarray,
-    out_o: np.ndarray,
-    out_mode: np.ndarray,
-    out_peak: np.ndarray,
-    peak: np.ndarray,
-    ptr: np.ndarray,
-    dt_out: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
-    include_end: bool,
+    model, peak_obs: np.ndarray, t0: float, t1: float, h: float, y: np.ndarray, K: np.ndarray,
+    mode: np.ndarray, p: np.ndarray, out_y: np.ndarray, out_o: np.ndarray, out_mode: np.ndarray,
+    out_peak: np.ndarray, peak: np.ndarray, ptr: np.ndarray, dt_out: float, ys: np.ndarray,
+    dys: np.ndarray, os: np.ndarray, work: np.ndarray, stats: np.ndarray, include_end: bool,
 ) -> None:
     """Fill the output samples that fall in (t0, t1] (or [t0, t1) when not ``include_end``).
 
@@ -197,18 +179,8 @@ def _write_outputs(
 
 @njit(cache=True, error_model="numpy")
 def _switch(
-    model,
-    ev: int,
-    t: float,
-    y: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    f: np.ndarray,
-    o_cur: np.ndarray,
-    g_cur: np.ndarray,
-    work: np.ndarray,
-    sv: np.ndarray,
-    stats: np.ndarray,
+    model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
+    o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray, stats: np.ndarray,
 ) -> None:
     """Apply event ``ev`` at (t, y), then refresh the derivative, observables and events."""
     apply_event(model, ev, t, y, mode, p, f, o_cur, work, sv[SV_VSTICK], stats)
@@ -220,17 +192,8 @@ def _switch(
 
 @njit(cache=True, error_model="numpy")
 def _repair_contacts(
-    model,
-    contact_events: np.ndarray,
-    t: float,
-    y: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    f: np.ndarray,
-    o_cur: np.ndarray,
-    g_cur: np.ndarray,
-    work: np.ndarray,
-    sv: np.ndarray,
+    model, contact_events: np.ndarray, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
+    f: np.ndarray, o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
     stats: np.ndarray,
 ) -> None:
     """Switch every contact flag that the geometry contradicts (its function below zero).
@@ -251,19 +214,9 @@ def _repair_contacts(
 
 @njit(cache=True, error_model="numpy")
 def _repair_slips(
-    model,
-    t: float,
-    y: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    f: np.ndarray,
-    o_cur: np.ndarray,
-    g_cur: np.ndarray,
-    g_start: np.ndarray,
-    scale: np.ndarray,
-    work: np.ndarray,
-    sv: np.ndarray,
-    stats: np.ndarray,
+    model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
+    o_cur: np.ndarray, g_cur: np.ndarray, g_start: np.ndarray, scale: np.ndarray, work: np.ndarray,
+    sv: np.ndarray, stats: np.ndarray,
 ) -> None:
     """Apply the event of every friction interface whose function started a step at or below
     zero and went further below it: a slip running against its assumed direction, or a stick
@@ -284,17 +237,8 @@ def _repair_slips(
 
 @njit(cache=True, error_model="numpy")
 def integrate(
-    model,
-    t: float,
-    t_return: float,
-    t_final: float,
-    st: State,
-    p: np.ndarray,
-    atol: np.ndarray,
-    sv: np.ndarray,
-    stats: np.ndarray,
-    out: Output,
-    mem: PeakMemory,
+    model, t: float, t_return: float, t_final: float, st: State, p: np.ndarray, atol: np.ndarray,
+    sv: np.ndarray, stats: np.ndarray, out: Output, mem: PeakMemory,
 ) -> float:
     """Advance (t, y, f, mode) in place until t ≥ ``t_return``; returns the time reached.
 
@@ -428,25 +372,8 @@ def integrate(
                 crossed = True
             if crossed:
                 th, moved = locate_event(
-                    model,
-                    peak_obs,
-                    k,
-                    t,
-                    h,
-                    y,
-                    K,
-                    mode,
-                    p,
-                    g_cur[k],
-                    g_new[k],
-                    1.0,
-                    ys,
-                    dys,
-                    os,
-                    gs,
-                    work,
-                    stats,
-                    v_loc,
+                    model, peak_obs, k, t, h, y, K, mode, p, g_cur[k], g_new[k], 1.0, ys, dys, os,
+                    gs, work, stats, v_loc,
                 )
                 if th < theta_first:
                     theta_first = th
@@ -461,27 +388,8 @@ def integrate(
                     have_end = True
             elif scale[k] > 0.0 and g_cur[k] > 0.0 and g_new[k] > 0.0 and gd_cur[k] < 0.0 and gd_new[k] > 0.0:
                 th, moved = grazing_crossing(
-                    model,
-                    peak_obs,
-                    k,
-                    t,
-                    h,
-                    y,
-                    K,
-                    mode,
-                    p,
-                    g_cur[k],
-                    g_new[k],
-                    gd_cur[k],
-                    gd_new[k],
-                    GRAZING_MARGIN * scale[k],
-                    ys,
-                    dys,
-                    os,
-                    gs,
-                    work,
-                    stats,
-                    v_loc,
+                    model, peak_obs, k, t, h, y, K, mode, p, g_cur[k], g_new[k], gd_cur[k],
+                    gd_new[k], GRAZING_MARGIN * scale[k], ys, dys, os, gs, work, stats, v_loc,
                 )
                 if th < theta_first:
                     theta_first = th
@@ -498,28 +406,8 @@ def integrate(
             g_start[:] = g_cur
             t_ev = t + theta_first * h
             _write_outputs(
-                model,
-                peak_obs,
-                t,
-                t_ev,
-                h,
-                y,
-                K,
-                mode,
-                p,
-                out_y,
-                out_o,
-                out_mode,
-                out_peak,
-                peak,
-                ptr,
-                dt_out,
-                ys,
-                dys,
-                os,
-                work,
-                stats,
-                False,
+                model, peak_obs, t, t_ev, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
+                ptr, dt_out, ys, dys, os, work, stats, False,
             )
             # The channels at the event in the step's own mode end this step's peak record.
             dense_state(y, K, h, theta_first, ys)
@@ -530,37 +418,9 @@ def integrate(
                     v_end[j] = abs(os[peak_obs[j]])
             if peak_candidate(n_peak, v_start, v_end, pk_s):
                 locate_peaks(
-                    model,
-                    peak_obs,
-                    i_force,
-                    ch_force,
-                    ch_secondary,
-                    t,
-                    h,
-                    theta_first,
-                    y,
-                    K,
-                    mode,
-                    p,
-                    v_start,
-                    v_end,
-                    pk_y,
-                    pk_K,
-                    pk_mode,
-                    pk_s,
-                    out_peak,
-                    peak,
-                    ptr,
-                    dt_out,
-                    yq,
-                    dyq,
-                    oq,
-                    work,
-                    stats,
-                    tq,
-                    vq,
-                    clog,
-                    cstate,
+                    model, peak_obs, i_force, ch_force, ch_secondary, t, h, theta_first, y, K, mode,
+                    p, v_start, v_end, pk_y, pk_K, pk_mode, pk_s, out_peak, peak, ptr, dt_out, yq,
+                    dyq, oq, work, stats, tq, vq, clog, cstate,
                 )
             remember_step(n_peak, t, h, theta_first, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             K, pk_K = pk_K, K
@@ -579,64 +439,16 @@ def integrate(
             err_old = 1.0
         else:
             _write_outputs(
-                model,
-                peak_obs,
-                t,
-                t + h,
-                h,
-                y,
-                K,
-                mode,
-                p,
-                out_y,
-                out_o,
-                out_mode,
-                out_peak,
-                peak,
-                ptr,
-                dt_out,
-                ys,
-                dys,
-                os,
-                work,
-                stats,
-                True,
+                model, peak_obs, t, t + h, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
+                ptr, dt_out, ys, dys, os, work, stats, True,
             )
             for j in range(n_peak):
                 v_end[j] = abs(o_new[peak_obs[j]])
             if peak_candidate(n_peak, v_start, v_end, pk_s):
                 locate_peaks(
-                    model,
-                    peak_obs,
-                    i_force,
-                    ch_force,
-                    ch_secondary,
-                    t,
-                    h,
-                    1.0,
-                    y,
-                    K,
-                    mode,
-                    p,
-                    v_start,
-                    v_end,
-                    pk_y,
-                    pk_K,
-                    pk_mode,
-                    pk_s,
-                    out_peak,
-                    peak,
-                    ptr,
-                    dt_out,
-                    yq,
-                    dyq,
-                    oq,
-                    work,
-                    stats,
-                    tq,
-                    vq,
-                    clog,
-                    cstate,
+                    model, peak_obs, i_force, ch_force, ch_secondary, t, h, 1.0, y, K, mode, p,
+                    v_start, v_end, pk_y, pk_K, pk_mode, pk_s, out_peak, peak, ptr, dt_out, yq, dyq,
+                    oq, work, stats, tq, vq, clog, cstate,
                 )
             remember_step(n_peak, t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
             f[:] = K[6]
@@ -676,19 +488,8 @@ def integrate(
         rejected_last = False
 
         log_contacts(
-            ch_slot,
-            ch_force,
-            ch_secondary,
-            ch_onset,
-            peak_obs,
-            t,
-            mode,
-            o_cur,
-            v_end,
-            ptr,
-            clog,
-            cstate,
-            stats,
+            ch_slot, ch_force, ch_secondary, ch_onset, peak_obs, t, mode, o_cur, v_end, ptr, clog,
+            cstate, stats,
         )
 
         # Run-time bookkeeping and stop rules.
@@ -721,28 +522,8 @@ def integrate(
     if stats[ST_STATUS] == STATUS_RUNNING and t >= t_final:
         # Close the run with the sample at t_final, if it falls on the output grid.
         _write_outputs(
-            model,
-            peak_obs,
-            t,
-            t,
-            1.0,
-            y,
-            np.zeros((7, n)),
-            mode,
-            p,
-            out_y,
-            out_o,
-            out_mode,
-            out_peak,
-            peak,
-            ptr,
-            dt_out,
-            ys,
-            dys,
-            os,
-            work,
-            stats,
-            True,
+            model, peak_obs, t, t, 1.0, y, np.zeros((7, n)), mode, p, out_y, out_o, out_mode,
+            out_peak, peak, ptr, dt_out, ys, dys, os, work, stats, True,
         )
     h_state[0] = h
     h_state[1] = err_old

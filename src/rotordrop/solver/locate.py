@@ -19,24 +19,9 @@ GOLDEN = 0.3819660112501051
 
 @njit(cache=True, error_model="numpy")
 def locate_event(
-    model,
-    peak_obs: np.ndarray,
-    ev: int,
-    t: float,
-    h: float,
-    y: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    g_lo: float,
-    g_hi: float,
-    b_hi: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    gs: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
+    model, peak_obs: np.ndarray, ev: int, t: float, h: float, y: np.ndarray, K: np.ndarray,
+    mode: np.ndarray, p: np.ndarray, g_lo: float, g_hi: float, b_hi: float, ys: np.ndarray,
+    dys: np.ndarray, os: np.ndarray, gs: np.ndarray, work: np.ndarray, stats: np.ndarray,
     v_b: np.ndarray,
 ) -> tuple[float, bool]:
     """θ ∈ (0, b_hi] just past the first zero of event ``ev`` (Illinois regula falsi), and
@@ -79,21 +64,9 @@ def locate_event(
 
 @njit(cache=True, error_model="numpy")
 def _minus_contact(
-    model,
-    k: int,
-    t0: float,
-    h: float,
-    y0: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    theta: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    gs: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
+    model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
+    work: np.ndarray, stats: np.ndarray,
 ) -> float:
     """−g_k at θ on the step's dense output (the grazing search maximises it)."""
     dense_state(y0, K, h, theta, ys)
@@ -105,21 +78,9 @@ def _minus_contact(
 
 @njit(cache=True, error_model="numpy")
 def deepest_point(
-    model,
-    k: int,
-    t0: float,
-    h: float,
-    y0: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    x0: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    gs: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
+    model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, x0: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
+    work: np.ndarray, stats: np.ndarray,
 ) -> tuple[float, float]:
     """(θ, g_k) at the minimum of contact function k inside the step (Brent 1973: golden section
     with parabolic steps), started at the Hermite estimate x0. Both ends are known to be > 0."""
@@ -191,27 +152,10 @@ def deepest_point(
 
 @njit(cache=True, error_model="numpy")
 def grazing_crossing(
-    model,
-    peak_obs: np.ndarray,
-    k: int,
-    t: float,
-    h: float,
-    y: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    g0: float,
-    g1: float,
-    d0: float,
-    d1: float,
-    margin: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    gs: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
-    v_b: np.ndarray,
+    model, peak_obs: np.ndarray, k: int, t: float, h: float, y: np.ndarray, K: np.ndarray,
+    mode: np.ndarray, p: np.ndarray, g0: float, g1: float, d0: float, d1: float, margin: float,
+    ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray, work: np.ndarray,
+    stats: np.ndarray, v_b: np.ndarray,
 ) -> tuple[float, bool]:
     """θ of a contact change of event ``k`` inside a step whose ends are both on the positive
     side (a graze), or 2.0 if there is none; with ``_locate``'s flag for ``v_b``.

@@ -23,20 +23,9 @@ PK_VS = 4  # + n_peak: channel values at the step start; + 2 n_peak: at its end
 
 @njit(cache=True, error_model="numpy")
 def record_peak(
-    peak_obs: np.ndarray,
-    i_force: int,
-    ch_force: np.ndarray,
-    ch_secondary: np.ndarray,
-    j: int,
-    t_pk: float,
-    v: float,
-    out_peak: np.ndarray,
-    peak: np.ndarray,
-    ptr: np.ndarray,
-    dt_out: float,
-    stats: np.ndarray,
-    clog: np.ndarray,
-    cstate: np.ndarray,
+    peak_obs: np.ndarray, i_force: int, ch_force: np.ndarray, ch_secondary: np.ndarray, j: int,
+    t_pk: float, v: float, out_peak: np.ndarray, peak: np.ndarray, ptr: np.ndarray, dt_out: float,
+    stats: np.ndarray, clog: np.ndarray, cstate: np.ndarray,
 ) -> None:
     """Put a located peak into the peak-hold sample whose interval (t_{k−1}, t_k] holds it, and
     into the contact log."""
@@ -94,14 +83,8 @@ def peak_candidate(n_peak: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np
 
 @njit(cache=True, error_model="numpy")
 def _worth_locating(
-    n_peak: int,
-    j: int,
-    t: float,
-    h: float,
-    theta_end: float,
-    v_start: np.ndarray,
-    v_end: np.ndarray,
-    pk_s: np.ndarray,
+    n_peak: int, j: int, t: float, h: float, theta_end: float, v_start: np.ndarray,
+    v_end: np.ndarray, pk_s: np.ndarray,
 ) -> bool:
     """Channel j peaks at the junction and the parabola through the three step points promises
     more than ``PEAK_EXCESS`` over the largest of them."""
@@ -116,37 +99,12 @@ def _worth_locating(
 
 @njit(cache=True, error_model="numpy")
 def locate_peaks(
-    model,
-    peak_obs: np.ndarray,
-    i_force: int,
-    ch_force: np.ndarray,
-    ch_secondary: np.ndarray,
-    t: float,
-    h: float,
-    theta_end: float,
-    y: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    p: np.ndarray,
-    v_start: np.ndarray,
-    v_end: np.ndarray,
-    pk_y: np.ndarray,
-    pk_K: np.ndarray,
-    pk_mode: np.ndarray,
-    pk_s: np.ndarray,
-    out_peak: np.ndarray,
-    peak: np.ndarray,
-    ptr: np.ndarray,
-    dt_out: float,
-    ys: np.ndarray,
-    dys: np.ndarray,
-    os: np.ndarray,
-    work: np.ndarray,
-    stats: np.ndarray,
-    tq: np.ndarray,
-    vq: np.ndarray,
-    clog: np.ndarray,
-    cstate: np.ndarray,
+    model, peak_obs: np.ndarray, i_force: int, ch_force: np.ndarray, ch_secondary: np.ndarray,
+    t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
+    p: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
+    pk_mode: np.ndarray, pk_s: np.ndarray, out_peak: np.ndarray, peak: np.ndarray, ptr: np.ndarray,
+    dt_out: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, work: np.ndarray,
+    stats: np.ndarray, tq: np.ndarray, vq: np.ndarray, clog: np.ndarray, cstate: np.ndarray,
 ) -> None:
     """Locate the local maxima of the peak channels at the junction of the previous and this step.
 
@@ -218,20 +176,8 @@ def locate_peaks(
             best_v = vq[i_best, j]
             best_t = t_v
         record_peak(
-            peak_obs,
-            i_force,
-            ch_force,
-            ch_secondary,
-            j,
-            best_t,
-            best_v,
-            out_peak,
-            peak,
-            ptr,
-            dt_out,
-            stats,
-            clog,
-            cstate,
+            peak_obs, i_force, ch_force, ch_secondary, j, best_t, best_v, out_peak, peak, ptr,
+            dt_out, stats, clog, cstate,
         )
     if located:
         stats[ST_PEAKS] += 1.0
@@ -239,19 +185,9 @@ def locate_peaks(
 
 @njit(cache=True, error_model="numpy", inline="always")
 def remember_step(
-    n_peak: int,
-    t: float,
-    h: float,
-    theta_end: float,
-    y: np.ndarray,
-    K: np.ndarray,
-    mode: np.ndarray,
-    v_start: np.ndarray,
-    v_end: np.ndarray,
-    pk_y: np.ndarray,
-    pk_K: np.ndarray,
-    pk_mode: np.ndarray,
-    pk_s: np.ndarray,
+    n_peak: int, t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray,
+    mode: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
+    pk_mode: np.ndarray, pk_s: np.ndarray,
 ) -> None:
     pk_y[:] = y  # the stages are not copied: the integrator swaps its K with pk_K
     pk_mode[:] = mode

@@ -63,30 +63,13 @@ class Solution:
 
 
 def solve(
-    model: ModelTag,
-    y0: np.ndarray,
-    mode0: np.ndarray,
-    p: np.ndarray,
-    t_end: float,
-    *,
-    n_obs: int,
-    n_event: int,
-    n_work: int = 0,
-    model_stats: np.ndarray | None = None,
-    rtol: float = 1e-8,
-    atol: float | np.ndarray = 1e-10,
-    n_error_states: int | None = None,
-    dt_out: float | None = None,
-    h_max: float = np.inf,
-    h_max_contact: float | None = None,
-    contact_fraction: float = 0.1,
-    first_step: float = 1e-4,
-    h_min: float = 1e-16,
-    max_steps: int = 10_000_000,
-    stick_velocity: float = 0.0,
-    force_stop: float = np.inf,
-    stop_out_of_validity: bool = False,
-    log_rows: int = 4096,
+    model: ModelTag, y0: np.ndarray, mode0: np.ndarray, p: np.ndarray, t_end: float, *, n_obs: int,
+    n_event: int, n_work: int = 0, model_stats: np.ndarray | None = None, rtol: float = 1e-8,
+    atol: float | np.ndarray = 1e-10, n_error_states: int | None = None,
+    dt_out: float | None = None, h_max: float = np.inf, h_max_contact: float | None = None,
+    contact_fraction: float = 0.1, first_step: float = 1e-4, h_min: float = 1e-16,
+    max_steps: int = 10_000_000, stick_velocity: float = 0.0, force_stop: float = np.inf,
+    stop_out_of_validity: bool = False, log_rows: int = 4096,
 ) -> Solution:
     """Integrate ``model`` (a bound :class:`~.contract.ModelTag`) from (0, y0) in mode ``mode0``
     to ``t_end``.
@@ -128,12 +111,7 @@ def solve(
     n_peak = wiring.peak_obs.size
     n_ch = wiring.channel_slot.size
     st = State(
-        y,
-        np.zeros(n),
-        mode,
-        np.zeros(n_obs),
-        np.zeros(n_event),
-        np.zeros(max(n_work, 1)),
+        y, np.zeros(n), mode, np.zeros(n_obs), np.zeros(n_event), np.zeros(max(n_work, 1)),
         np.array([first_step, 1.0, 0.0]),
     )
     ptr = np.zeros(N_PTR, dtype=np.int64)
@@ -142,13 +120,8 @@ def solve(
     cstate = np.zeros((n_ch, N_CSTATE))
     cstate[:, CS_LAST_ROW] = -1.0
     out = Output(
-        np.zeros((n_out, n)),
-        np.zeros((n_out, n_obs)),
-        np.zeros((n_out, mode.size)),
-        np.zeros((n_out, n_peak)),
-        np.zeros(n_peak),
-        ptr,
-        np.full((log_rows, N_LOG), np.nan),
+        np.zeros((n_out, n)), np.zeros((n_out, n_obs)), np.zeros((n_out, mode.size)),
+        np.zeros((n_out, n_peak)), np.zeros(n_peak), ptr, np.full((log_rows, N_LOG), np.nan),
         cstate,
     )
     mem = PeakMemory(np.zeros(n), np.zeros((7, n)), np.zeros_like(mode), np.zeros(4 + 2 * n_peak))
@@ -179,14 +152,6 @@ def solve(
     if still:
         log = np.vstack([log, np.array(still)])
     return Solution(
-        np.arange(k) * dt_out,
-        out.y[:k].copy(),
-        out.o[:k].copy(),
-        out.mode[:k].copy(),
-        out.peak[:k].copy(),
-        log.copy(),
-        stats,
-        t,
-        y.copy(),
-        int(stats[ST_STATUS]),
+        np.arange(k) * dt_out, out.y[:k].copy(), out.o[:k].copy(), out.mode[:k].copy(),
+        out.peak[:k].copy(), log.copy(), stats, t, y.copy(), int(stats[ST_STATUS]),
     )
