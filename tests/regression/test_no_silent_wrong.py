@@ -232,3 +232,18 @@ def test_invariant_checks_catch_tampered_energies(preset):
     assert any("contact state" in r for r in check_invariants(ds, res.config, res.summary, res.stats))
     bad = dict(res.summary, whirl_direction="no_contact")
     assert any("whirl verdict" in r for r in check_invariants(res.dataset, res.config, bad, res.stats))
+
+
+def test_contact_time_is_the_logged_contacts_own(preset):
+    # Model A has one radial channel, whose contacts never overlap: the time in contact is the
+    # sum of their logged durations (located events), not the count of steps that end in
+    # contact, which is off by up to a step per contact (2 % in the first bounces here).
+    r = rd.simulate(preset.with_overrides({"stop.t_end_s": 0.05}))
+    ds = r.dataset
+    radial = ds["contact_channel"].values == 0
+    on = ds["contact_onset_time"].values[radial]
+    off = np.nan_to_num(ds["contact_end_time"].values[radial], nan=r.stats["t_reached_s"])
+    assert np.all(on[1:] >= off[:-1])
+    exact = float(np.sum(off - on))
+    assert r.summary["contact_time_fraction"] * r.stats["t_reached_s"] == pytest.approx(exact, rel=1e-12)
+    assert abs(r.stats["contact_time_s"] - exact) <= on.size * preset.solver.max_step_free_s

@@ -96,6 +96,32 @@ def _remove_store(path: Path) -> None:
         path.unlink(missing_ok=True)
 
 
+def radial_contact_time(ds, stats: dict[str, float]) -> float:
+    """Time in radial contact at any AB: the union of the contact log's radial contacts (exact:
+    their onsets and ends are located events). A run file without a contact log gives the
+    integrator's count instead (the steps that end in contact, to a step per contact)."""
+    if "contact_channel" not in ds:
+        return float(stats["contact_time_s"])
+    radial = [i for i, name in enumerate(L.CONTACT_CHANNELS) if name.startswith("radial")]
+    ch = np.asarray(ds["contact_channel"].values)
+    keep = np.isin(ch, radial)
+    on = np.asarray(ds["contact_onset_time"].values)[keep]
+    off = np.asarray(ds["contact_end_time"].values)[keep]
+    off = np.where(np.isnan(off), stats["t_reached_s"], off)
+    order = np.argsort(on, kind="stable")
+    total, start, end = 0.0, None, None
+    for a, b in zip(on[order], off[order], strict=True):
+        if end is None or a > end:
+            if end is not None:
+                total += end - start
+            start, end = a, b
+        else:
+            end = max(end, b)
+    if end is not None:
+        total += end - start
+    return float(total)
+
+
 def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
     """The solver-level summary (issue: touchdown core); analysis adds the paper's metrics."""
     from .pack import state_index
@@ -115,7 +141,7 @@ def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
         "final_axial_position_m": float(y_end[state_index(res.config, "z")]),
         "n_radial_contacts": int(s["n_radial_contacts"]),
         "n_axial_contacts": int(s["n_axial_contacts"]),
-        "contact_time_fraction": s["contact_time_s"] / max(s["t_reached_s"], 1e-300),
+        "contact_time_fraction": radial_contact_time(ds, s) / max(s["t_reached_s"], 1e-300),
         "validity_violation_time_fraction": s["invalid_time_s"] / max(s["t_reached_s"], 1e-300),
         "first_out_of_validity_s": s["first_out_of_validity_s"],
         "n_steps_accepted": int(s["n_steps_accepted"]),
