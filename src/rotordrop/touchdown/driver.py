@@ -16,6 +16,7 @@ import numpy as np
 from ..config import Config
 from ..models import get_model
 from ..models.common import layout as L
+from ..solver import layout as S
 from ..solver.integrator import Output, PeakMemory, State, integrate, is_compiled, start
 from .output import (
     CHUNK_ROWS,
@@ -202,14 +203,14 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     t reached, final state, kernel wall time)."""
     model = get_model(cfg.model)
     w = model.wiring
-    room = L.log_room(w.channel_slot.size)  # log rows one step can write
+    room = S.log_room(w.channel_slot.size)  # log rows one step can write
     p = pack_parameters(cfg)
     y = initial_state(cfg)
     mode = initial_mode(y, p, cfg.initial_state.inner_ring_speed_rad_s, cfg.model)
     atol = absolute_tolerances(cfg)
     sv = solver_vector(cfg)
     t_end = cfg.stop.t_end_s
-    dt_out = sv[L.SV_OUT_DT]
+    dt_out = sv[S.SV_OUT_DT]
     n_out = n_output_samples(cfg)
     n_state = y.size
     n_err = n_error_states(cfg)
@@ -222,12 +223,12 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     out_o = np.zeros((cap, L.N_OBS))
     out_mode = np.zeros((cap, len(mode_fields(cfg))))
     out_peak = np.zeros((cap, w.peak_obs.size))
-    clog = np.full((LOG_ROWS, L.N_LOG), np.nan)
-    cstate = np.zeros((w.channel_slot.size, L.N_CSTATE))
-    cstate[:, L.CS_LAST_ROW] = -1.0
-    ptr = np.zeros(L.N_PTR, dtype=np.int64)
-    ptr[L.PTR_TOTAL] = n_out
-    ptr[L.PTR_RESERVE] = reserve
+    clog = np.full((LOG_ROWS, S.N_LOG), np.nan)
+    cstate = np.zeros((w.channel_slot.size, S.N_CSTATE))
+    cstate[:, S.CS_LAST_ROW] = -1.0
+    ptr = np.zeros(S.N_PTR, dtype=np.int64)
+    ptr[S.PTR_TOTAL] = n_out
+    ptr[S.PTR_RESERVE] = reserve
     peak = np.zeros(w.peak_obs.size)
     stats = np.zeros(L.N_STAT)
     stats[L.ST_T_RC] = -1.0
@@ -251,12 +252,12 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     st = State(y, f, mode, o_cur, g_cur, work, h_state)
     start(model.tag, 0.0, st, p)
     for ch, slot in enumerate(w.channel_slot):
-        cstate[ch, L.CS_COUNT] = stats[w.channel_onset_stat[ch]]
+        cstate[ch, S.CS_COUNT] = stats[w.channel_onset_stat[ch]]
         if slot >= 0 and mode[slot] == 1:
-            cstate[ch, L.CS_OPEN] = 1.0
-            cstate[ch, L.CS_ON] = 0.0
-            cstate[ch, L.CS_PEAK] = abs(o_cur[w.channel_force[ch]])
-            cstate[ch, L.CS_QMAX] = abs(o_cur[w.channel_secondary[ch]])
+            cstate[ch, S.CS_OPEN] = 1.0
+            cstate[ch, S.CS_ON] = 0.0
+            cstate[ch, S.CS_PEAK] = abs(o_cur[w.channel_force[ch]])
+            cstate[ch, S.CS_QMAX] = abs(o_cur[w.channel_secondary[ch]])
     # The last accepted step (dense output and peak channels) for the peak search.
     pk_y = np.zeros(n_state)
     pk_K = np.zeros((7, n_state))
@@ -267,7 +268,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
 
     def flush(t_now: float, final: bool = False) -> None:
         """Hand the finished rows to the sink; keep the ones a later peak may still change."""
-        used = int(ptr[L.PTR_NEXT] - ptr[L.PTR_BASE])
+        used = int(ptr[S.PTR_NEXT] - ptr[S.PTR_BASE])
         keep = 0 if final else min(lookback, used)
         m = used - keep
         if m > 0:
@@ -275,16 +276,16 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
                                      out_peak[:m]))
             for a in (out_y, out_o, out_mode, out_peak):
                 a[:keep] = a[m:used].copy()
-            ptr[L.PTR_BASE] += m
+            ptr[S.PTR_BASE] += m
         nonlocal clog, out
-        n_log = int(ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
+        n_log = int(ptr[S.PTR_LOG_NEXT] - ptr[S.PTR_LOG_BASE])
         # A contact ended more than two steps ago can no longer gain a located peak.
-        done = n_log if final else int(np.searchsorted(clog[:n_log, L.LG_OFF],
+        done = n_log if final else int(np.searchsorted(clog[:n_log, S.LG_OFF],
                                                        t_now - 2.0 * h_max))
         if done > 0:
             sink.append_log(log_values(clog[:done]))
             clog[: n_log - done] = clog[done:n_log].copy()
-            ptr[L.PTR_LOG_BASE] += done
+            ptr[S.PTR_LOG_BASE] += done
         elif not final and clog.shape[0] - n_log <= room:
             # Thousands of contacts within two steps (chatter): the log grows rather than hand
             # over rows that may still change, or stall the run.
@@ -321,12 +322,12 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
                 t = integrate(model.tag, t, t_ret, t_stop, st, p, atol, sv, stats, out, mem)
                 t_kernel += time.perf_counter() - tk
                 interrupt.check()
-                if (cap - (ptr[L.PTR_NEXT] - ptr[L.PTR_BASE]) < reserve + lookback
-                        or clog.shape[0] - (ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
+                if (cap - (ptr[S.PTR_NEXT] - ptr[S.PTR_BASE]) < reserve + lookback
+                        or clog.shape[0] - (ptr[S.PTR_LOG_NEXT] - ptr[S.PTR_LOG_BASE])
                         < max(clog.shape[0] // 2, room + 1)):
                     flush(t)
-                status = int(stats[L.ST_STATUS])
-                if status != L.STATUS_RUNNING:
+                status = int(stats[S.ST_STATUS])
+                if status != S.STATUS_RUNNING:
                     termination = TERMINATION_BY_STATUS[status]
                 elif not np.all(np.isfinite(y[:n_err])):
                     termination = "numerical_failure"
@@ -347,21 +348,21 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             bar.close()
     # Contacts still open at the end are logged with no end time.
     for ch in range(w.channel_slot.size):
-        if cstate[ch, L.CS_OPEN] == 1.0:
-            row = int(ptr[L.PTR_LOG_NEXT] - ptr[L.PTR_LOG_BASE])
+        if cstate[ch, S.CS_OPEN] == 1.0:
+            row = int(ptr[S.PTR_LOG_NEXT] - ptr[S.PTR_LOG_BASE])
             if row >= clog.shape[0]:
                 flush(t, final=True)
                 row = 0
-            clog[row] = (ch, cstate[ch, L.CS_ON], np.nan, cstate[ch, L.CS_PEAK],
-                         cstate[ch, L.CS_T_PEAK], cstate[ch, L.CS_QMAX])
-            ptr[L.PTR_LOG_NEXT] += 1
+            clog[row] = (ch, cstate[ch, S.CS_ON], np.nan, cstate[ch, S.CS_PEAK],
+                         cstate[ch, S.CS_T_PEAK], cstate[ch, S.CS_QMAX])
+            ptr[S.PTR_LOG_NEXT] += 1
     flush(t, final=True)
     return termination, stats, t, y, t_kernel
 
 
 def _state_reader(cfg: Config, sink, out_y: np.ndarray, ptr: np.ndarray):
     """``read(name, i0, i1)``: a state's samples, from the sink and the rows still buffered."""
-    base = int(ptr[L.PTR_BASE])
+    base = int(ptr[S.PTR_BASE])
 
     def read(name: str, i0: int, i1: int) -> np.ndarray:
         parts = []
@@ -372,7 +373,7 @@ def _state_reader(cfg: Config, sink, out_y: np.ndarray, ptr: np.ndarray):
             parts.append(out_y[max(i0, base) - base : i1 - base, j])
         return np.concatenate(parts) if len(parts) > 1 else parts[0]
 
-    read.n = int(ptr[L.PTR_NEXT])
+    read.n = int(ptr[S.PTR_NEXT])
     return read
 
 

@@ -21,6 +21,7 @@ import xarray as xr
 from .._version import __version__
 from ..config import Config
 from ..models.common import layout as L
+from ..solver import layout as S
 
 # Rows per buffer and per file chunk: 2^16 samples (6.5 s at 10 kHz), a few tens of MB.
 CHUNK_ROWS = 1 << 16
@@ -125,13 +126,13 @@ def log_values(rows: np.ndarray) -> dict[str, np.ndarray]:
     """The contact log's variables from rows of the kernel's log."""
     out = {}
     for j, (name, _, _) in enumerate(L.LOG_FIELDS):
-        out[name] = np.ascontiguousarray(rows[:, j], dtype="i1" if j == L.LG_CH else "f8")
+        out[name] = np.ascontiguousarray(rows[:, j], dtype="i1" if j == S.LG_CH else "f8")
     return out
 
 
 def log_attrs(j: int, unit: str, long: str) -> dict[str, Any]:
     attrs: dict[str, Any] = {"units": unit, "long_name": long}
-    if j == L.LG_CH:
+    if j == S.LG_CH:
         attrs.update({"flag_values": np.arange(L.N_CHANNEL, dtype="i1"),
                       "flag_meanings": " ".join(L.CONTACT_CHANNELS)})
     return attrs
@@ -211,7 +212,7 @@ class MemorySink:
                                 for c in self.cols}
         if self.cfg.solver.contact_log:
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
-                data[name] = ("contact", joined(self._log[name], "i1" if j == L.LG_CH else "f8"),
+                data[name] = ("contact", joined(self._log[name], "i1" if j == S.LG_CH else "f8"),
                               log_attrs(j, unit, long))
         t = np.arange(self.n) * self.dt_out
         return xr.Dataset(data, coords={"time": ("time", t, TIME_ATTRS)},
@@ -259,7 +260,7 @@ class FileSink:
         if cfg.solver.contact_log:
             f.dimensions["contact"] = None
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
-                f.create_variable(name, ("contact",), "i1" if j == L.LG_CH else "f8",
+                f.create_variable(name, ("contact",), "i1" if j == S.LG_CH else "f8",
                                   chunks=(LOG_ROWS,), **COMPRESSION).attrs.update(
                                       log_attrs(j, unit, long))
         f.attrs.update(dataset_attrs(cfg))

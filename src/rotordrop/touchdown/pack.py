@@ -8,6 +8,7 @@ import numpy as np
 from ..config import Config, lower_bearing_values
 from ..models import get_packer
 from ..models.common import layout as L
+from ..solver import layout as S
 
 
 def pack_parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
@@ -110,18 +111,18 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
 def solver_vector(cfg: Config) -> np.ndarray:
     """The solver's settings and stop rules (``solver.layout.SV_*``)."""
     sv = cfg.solver
-    v = np.zeros(L.N_SOLVER)
-    v[L.SV_RTOL] = sv.rtol
-    v[L.SV_HMAX_FREE] = sv.max_step_free_s
-    v[L.SV_HMAX_CONTACT] = sv.max_step_contact_s
-    v[L.SV_FRAC] = sv.contact_period_fraction
-    v[L.SV_HMIN] = sv.min_step_s
-    v[L.SV_MAX_STEPS] = float(sv.max_steps)
-    v[L.SV_OUT_DT] = 1.0 / sv.output_rate_hz
-    v[L.SV_VSTICK] = sv.stick_velocity_m_s
-    v[L.SV_N_ERR] = float(n_error_states(cfg))
-    v[L.SV_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
-    v[L.SV_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
+    v = np.zeros(S.N_SOLVER)
+    v[S.SV_RTOL] = sv.rtol
+    v[S.SV_HMAX_FREE] = sv.max_step_free_s
+    v[S.SV_HMAX_CONTACT] = sv.max_step_contact_s
+    v[S.SV_FRAC] = sv.contact_period_fraction
+    v[S.SV_HMIN] = sv.min_step_s
+    v[S.SV_MAX_STEPS] = float(sv.max_steps)
+    v[S.SV_OUT_DT] = 1.0 / sv.output_rate_hz
+    v[S.SV_VSTICK] = sv.stick_velocity_m_s
+    v[S.SV_N_ERR] = float(n_error_states(cfg))
+    v[S.SV_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
+    v[S.SV_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
     return v
 
 
