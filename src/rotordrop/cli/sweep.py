@@ -89,6 +89,7 @@ def sweep(
     except KeyboardInterrupt:
         typer.echo(f"\ninterrupted: finished cases are kept in {output}; continue with --resume",
                    err=True)
+        _leave_despite_stuck_pool(EXIT_INTERRUPTED)
         raise typer.Exit(EXIT_INTERRUPTED) from None
     if not quiet:
         typer.echo(f"{res!r}\nsummary table: {output / 'summary.parquet'}")
@@ -96,3 +97,24 @@ def sweep(
         if len(df) and "whirl_direction" in df:
             counts = df["whirl_direction"].value_counts().to_dict()
             typer.echo("whirl: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+
+
+def _leave_despite_stuck_pool(code: int, wait_s: float = 10.0) -> None:
+    """Exit now if a thread of the interrupted process pool is still running after ``wait_s``.
+
+    A process pool whose workers were terminated in the middle of a hand-over can leave its
+    manager thread waiting for ever, and the interpreter waits for it at exit (seen once in CI
+    on Python 3.11: the message printed, the process never ended). Every finished case is on
+    disk already, so nothing is lost by not waiting."""
+    import os
+    import sys
+    import threading
+
+    others = [t for t in threading.enumerate()
+              if t is not threading.main_thread() and not t.daemon]
+    for t in others:
+        t.join(timeout=wait_s / max(len(others), 1))
+    if any(t.is_alive() for t in others):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
