@@ -75,6 +75,28 @@ N_CSTATE = 7
 CS_OPEN, CS_ON, CS_PEAK, CS_T_PEAK, CS_QMAX, CS_LAST_ROW, CS_COUNT = range(N_CSTATE)
 
 
+def solver_vector(*, rtol: float, h_max_free: float, h_max_contact: float,
+                  contact_fraction: float, h_min: float, max_steps: int, output_dt: float,
+                  stick_velocity: float, n_error_states: int, force_stop: float,
+                  stop_out_of_validity: bool):
+    """The solver vector (``SV_*``) from its settings, by name."""
+    import numpy as np
+
+    v = np.zeros(N_SOLVER)
+    v[SV_RTOL] = rtol
+    v[SV_HMAX_FREE] = h_max_free
+    v[SV_HMAX_CONTACT] = h_max_contact
+    v[SV_FRAC] = contact_fraction
+    v[SV_HMIN] = h_min
+    v[SV_MAX_STEPS] = float(max_steps)
+    v[SV_OUT_DT] = output_dt
+    v[SV_VSTICK] = stick_velocity
+    v[SV_N_ERR] = float(n_error_states)
+    v[SV_F_STOP] = force_stop
+    v[SV_STOP_INVALID] = 1.0 if stop_out_of_validity else 0.0
+    return v
+
+
 def log_room(n_channel: int) -> int:
     """Log rows one step can write: per channel, an end, a zero-length contact and a beginning."""
     return 2 * n_channel + 2

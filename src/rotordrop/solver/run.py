@@ -22,7 +22,6 @@ from .layout import (
     N_CSTATE,
     N_LOG,
     N_PTR,
-    N_SOLVER,
     N_SOLVER_STAT,
     PTR_LOG_BASE,
     PTR_LOG_NEXT,
@@ -31,17 +30,7 @@ from .layout import (
     PTR_TOTAL,
     ST_STATUS,
     STATUS_RUNNING,
-    SV_F_STOP,
-    SV_FRAC,
-    SV_HMAX_CONTACT,
-    SV_HMAX_FREE,
-    SV_HMIN,
-    SV_MAX_STEPS,
-    SV_N_ERR,
-    SV_OUT_DT,
-    SV_RTOL,
-    SV_STOP_INVALID,
-    SV_VSTICK,
+    solver_vector,
 )
 
 
@@ -88,18 +77,11 @@ def solve(
     n = y.size
     dt_out = t_end / 1000 if dt_out is None else dt_out
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 2
-    sv = np.zeros(N_SOLVER)
-    sv[SV_RTOL] = rtol
-    sv[SV_HMAX_FREE] = h_max
-    sv[SV_HMAX_CONTACT] = h_max if h_max_contact is None else h_max_contact
-    sv[SV_FRAC] = contact_fraction
-    sv[SV_HMIN] = h_min
-    sv[SV_MAX_STEPS] = float(max_steps)
-    sv[SV_OUT_DT] = dt_out
-    sv[SV_VSTICK] = stick_velocity
-    sv[SV_N_ERR] = float(n if n_error_states is None else n_error_states)
-    sv[SV_F_STOP] = force_stop
-    sv[SV_STOP_INVALID] = 1.0 if stop_out_of_validity else 0.0
+    sv = solver_vector(
+        rtol=rtol, h_max_free=h_max, h_max_contact=h_max if h_max_contact is None else h_max_contact,
+        contact_fraction=contact_fraction, h_min=h_min, max_steps=max_steps, output_dt=dt_out,
+        stick_velocity=stick_velocity, n_error_states=n if n_error_states is None else n_error_states,
+        force_stop=force_stop, stop_out_of_validity=stop_out_of_validity)
     atol_v = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
     own = np.zeros(0) if model_stats is None else np.asarray(model_stats, dtype=np.float64)
     stats = np.concatenate([np.zeros(N_SOLVER_STAT), own])

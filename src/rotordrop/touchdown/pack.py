@@ -111,19 +111,13 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
 def solver_vector(cfg: Config) -> np.ndarray:
     """The solver's settings and stop rules (``solver.layout.SV_*``)."""
     sv = cfg.solver
-    v = np.zeros(S.N_SOLVER)
-    v[S.SV_RTOL] = sv.rtol
-    v[S.SV_HMAX_FREE] = sv.max_step_free_s
-    v[S.SV_HMAX_CONTACT] = sv.max_step_contact_s
-    v[S.SV_FRAC] = sv.contact_period_fraction
-    v[S.SV_HMIN] = sv.min_step_s
-    v[S.SV_MAX_STEPS] = float(sv.max_steps)
-    v[S.SV_OUT_DT] = 1.0 / sv.output_rate_hz
-    v[S.SV_VSTICK] = sv.stick_velocity_m_s
-    v[S.SV_N_ERR] = float(n_error_states(cfg))
-    v[S.SV_F_STOP] = np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N
-    v[S.SV_STOP_INVALID] = 1.0 if cfg.stop.stop_out_of_validity else 0.0
-    return v
+    return S.solver_vector(
+        rtol=sv.rtol, h_max_free=sv.max_step_free_s, h_max_contact=sv.max_step_contact_s,
+        contact_fraction=sv.contact_period_fraction, h_min=sv.min_step_s,
+        max_steps=sv.max_steps, output_dt=1.0 / sv.output_rate_hz,
+        stick_velocity=sv.stick_velocity_m_s, n_error_states=n_error_states(cfg),
+        force_stop=np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N,
+        stop_out_of_validity=cfg.stop.stop_out_of_validity)
 
 
 def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float,
