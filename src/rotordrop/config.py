@@ -8,6 +8,7 @@ names the dotted key. Choices the paper leaves open (model.md ASSUMPTIONs) are s
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
@@ -446,14 +447,41 @@ def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
-def lower_bearing_values(cfg: Config) -> dict:
-    """The lower AB's effective settings (unset ones repeat the upper AB's)."""
+@dataclass(frozen=True)
+class Station:
+    """One auxiliary-bearing station of a case, its settings resolved (unset ones of model B's
+    lower AB repeat the upper AB's): what the packers, the metrics and the checks read."""
+
+    index: int
+    name: str
+    bearing: AuxiliaryBearingConfig
+    height_m: float  # signed distance of the AB plane above the centre of mass
+    clearance_m: float
+    mu: float
+    mu_s: float
+    c_d: float
+    carries_axial: bool  # its inner ring's end face takes the rotor's weight
+
+
+STATION_NAMES = ("upper", "lower")  # model A's one AB is the upper AB of the paper's rotor
+
+
+def stations(cfg: Config) -> tuple[Station, ...]:
+    """The case's auxiliary-bearing stations in order (the first carries today's bare keys)."""
+    r = cfg.rotor
+    upper = Station(0, STATION_NAMES[0], cfg.auxiliary_bearing, r.bearing_distance_m,
+                    cfg.geometry.radial_clearance_m, cfg.friction.coefficient, cfg.friction.mu_s,
+                    cfg.damping.coefficient_s, cfg.geometry.axial_bearing == "upper")
+    if not (cfg.model == "B" and cfg.lower_bearing.enabled):
+        return (upper,)
     lb = cfg.lower_bearing
-    ab = lb.auxiliary_bearing or cfg.auxiliary_bearing
-    c = lb.radial_clearance_m or cfg.geometry.radial_clearance_m
     mu = cfg.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
     mu_s = lb.static_friction_coefficient
     if mu_s is None:
         mu_s = cfg.friction.mu_s if lb.friction_coefficient is None else mu
     cd = cfg.damping.coefficient_s if lb.damping_coefficient_s is None else lb.damping_coefficient_s
-    return {"bearing": ab, "clearance_m": c, "mu": mu, "mu_s": max(mu_s, mu), "c_d": cd}
+    lower = Station(1, STATION_NAMES[1], lb.auxiliary_bearing or cfg.auxiliary_bearing,
+                    -(r.lower_bearing_distance_m or r.bearing_distance_m),
+                    lb.radial_clearance_m or cfg.geometry.radial_clearance_m, mu, max(mu_s, mu),
+                    cd, cfg.geometry.axial_bearing == "lower")
+    return upper, lower

@@ -182,17 +182,25 @@ def _write_blockwise(ds: xr.Dataset, tmp: Path, attrs: dict[str, Any]) -> None:
     with h5netcdf.File(tmp, "w") as f:
         f.dimensions["time"] = n
         for dim in ds.dims:
-            if dim != "time":
-                f.dimensions[dim] = None
+            if dim != "time":  # the contact log grows as it is copied; the stations are fixed
+                f.dimensions[dim] = None if dim == "contact" else ds.sizes[dim]
         names = ["time", *(k for k in ds.variables if k != "time")]
         for name in names:
             var = ds.variables[name]
             dim = var.dims[0]
             size = var.shape[0]
+            if var.dtype.kind in "OUS":  # text (the station names), small
+                import h5py
+
+                out = f.create_variable(name, var.dims, dtype=h5py.string_dtype())
+                out[:] = np.array([str(v) for v in var.values], dtype=object)
+                out.attrs.update(var.attrs)
+                continue
             chunk = max(min(CHUNK_ROWS if dim == "time" else 4096, max(size, 1)), 1)
-            out = f.create_variable(name, var.dims, var.dtype, chunks=(chunk,), **COMPRESSION)
+            out = f.create_variable(name, var.dims, var.dtype, chunks=(chunk, *var.shape[1:]),
+                                    **COMPRESSION)
             out.attrs.update(var.attrs)
-            if dim != "time" and size:
+            if dim == "contact" and size:
                 f.resize_dimension(dim, size)
             step = output.BLOCK_ROWS
             for a in range(0, size, step):
@@ -294,4 +302,7 @@ def _checked_result(ds: xr.Dataset, path: str | Path, allow_invalid: bool) -> Re
     ds.attrs = {k: v for k, v in attrs.items() if k not in _RUN_ATTRS}
     for var in ds.variables.values():
         var.encoding = {}
+    # A file written before the station dimension reads as one written today (checked first
+    # against its own digests, as it was written).
+    ds = output.with_station_dimension(ds, cfg)
     return Result(cfg, ds, str(attrs["termination"]), stats, summary)

@@ -4,8 +4,9 @@
     PYTHONPATH=OTHER/src .venv/bin/python -m tests.regression.fingerprint write BASE.json
     .venv/bin/python -m tests.regression.fingerprint compare BASE.json OUT.json
 
-``compare`` lists every summary value, statistic and signal sum that differs (NaN equals NaN;
-wall times are left out) and exits 1 if any does. The pinned tests hold two short runs to a
+``compare`` lists every summary value, statistic and signal sum of the first file that differs
+in the second, or is missing there (NaN equals NaN; wall times are left out), and exits 1 if any
+does; keys only the second file has are counted. The pinned tests hold two short runs to a
 tolerance; this holds six longer ones, both models, exactly.
 """
 
@@ -37,7 +38,9 @@ def write(path: str) -> None:
                    if isinstance(v, (int, float, str, bool)) or v is None}
         stats = {k: v for k, v in res.stats.items() if "wall" not in k}
         ds = res.dataset
-        sig = {v: float(np.nansum(np.abs(ds[v].values)))
+        # The first station's (a run file of a rotordrop before stations has only that one).
+        sig = {v: float(np.nansum(np.abs(
+                   (ds[v].isel(station=0) if "station" in ds[v].dims else ds[v]).values)))
                for v in ("x", "normal_force", "normal_force_peak") if v in ds}
         out.append({"case": name, "ov": ov, "summary": summary, "stats": stats, "sig": sig,
                     "n_contact_log": int(ds.sizes.get("contact", 0))})
@@ -50,11 +53,14 @@ def compare(a_path: str, b_path: str) -> int:
         a = json.load(f)
     with open(b_path) as f:
         b = json.load(f)
-    n = bad = 0
+    n = bad = added = 0
     for x, y in zip(a, b, strict=True):
         for sec in ("summary", "stats", "sig"):
             for k in sorted(set(x[sec]) | set(y[sec])):
                 if "wall" in k:
+                    continue
+                if k not in x[sec]:  # a new key: nothing to hold it to
+                    added += 1
                     continue
                 va, vb = x[sec].get(k), y[sec].get(k)
                 n += 1
@@ -66,7 +72,7 @@ def compare(a_path: str, b_path: str) -> int:
         if x["n_contact_log"] != y["n_contact_log"]:
             bad += 1
             print(f"{x['case']} {x['ov']} contact log rows: {x['n_contact_log']} -> {y['n_contact_log']}")
-    print(f"{n} values compared, {bad} differ")
+    print(f"{n} values compared, {bad} differ ({added} keys new in the second file)")
     return 1 if bad else 0
 
 

@@ -61,7 +61,7 @@ def test_small_buffers_and_a_spill_file_give_the_same_run(case, plain, monkeypat
     assert res.store_path is not None and res.store_path.exists()
     for name in ref.dataset.variables:
         assert np.array_equal(ref.dataset[name].values, res.dataset[name].values,
-                              equal_nan=True), name
+                              equal_nan=ref.dataset[name].dtype.kind == "f"), name
     _same_summary(res.stats, ref.stats)
     for k, v in ref.summary.items():
         if k in ("wall_time_s",):
@@ -105,7 +105,7 @@ def test_a_streamed_run_file_is_a_checked_run_file(tmp_path, monkeypatch):
     in_memory = rd.load_result(saved)
     for name in in_memory.dataset.variables:
         assert np.array_equal(in_memory.dataset[name].values, loaded.dataset[name].values,
-                              equal_nan=True), name
+                              equal_nan=in_memory.dataset[name].dtype.kind == "f"), name
     import h5py
 
     loaded.close()
@@ -134,7 +134,10 @@ def test_memory_does_not_grow_with_the_output(monkeypatch):
         assert res.is_valid
         res.close()
     assert peaks[1] < 1.3 * peaks[0], peaks
-    assert peaks[1] < 0.1 * sizes[1], (peaks, sizes)
+    # What it needs is the buffers, the analysis blocks and the contact log, about 4.6 MB
+    # whatever the run's length (4.53 MB before the station dimension, 4.61 MB with it): a
+    # tenth of the 12 s run's output, which a run held in memory would need whole.
+    assert peaks[1] < 0.15 * sizes[1], (peaks, sizes)
 
 
 def test_contact_log_does_not_depend_on_the_output_rate(plain):
@@ -220,7 +223,7 @@ def test_a_lazily_read_run_is_saved_block_by_block_without_dask(tmp_path, monkey
     copy = rd.load_result(rd.save_result(res, tmp_path / "copy.nc"))
     for name in res.dataset.variables:
         assert np.array_equal(res.dataset[name].values, copy.dataset[name].values,
-                              equal_nan=True), name
+                              equal_nan=res.dataset[name].dtype.kind == "f"), name
     again = rd.load_result(rd.save_result(copy, tmp_path / "again.nc"))
     _same_summary(again.summary, res.summary)
     for r in (res, copy, again):

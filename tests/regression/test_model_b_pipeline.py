@@ -26,8 +26,11 @@ def test_model_b_run_file_metrics_figures_report(tmp_path):
     ds = back.dataset
     # The AB points are the kinematics of model.md Eq. 1.1.
     r = cfg.rotor
-    assert np.allclose(ds.x.values, ds.x0.values + r.bearing_distance_m * ds.tilt_y.values)
-    assert np.allclose(ds.y_lower.values, ds.y0.values + r.lower_bearing_distance_m * ds.tilt_x.values)
+    assert list(ds.station.values) == ["upper", "lower"]
+    assert np.allclose(ds.x.sel(station="upper").values,
+                       ds.x0.values + r.bearing_distance_m * ds.tilt_y.values)
+    assert np.allclose(ds.y.sel(station="lower").values,
+                       ds.y0.values + r.lower_bearing_distance_m * ds.tilt_x.values)
     for kind, fn in PLOT_KINDS.items():
         ax = fn(back)
         assert ax.lines, kind
@@ -35,7 +38,7 @@ def test_model_b_run_file_metrics_figures_report(tmp_path):
             assert any("lower AB" in ln.get_label() for ln in ax.lines)
         plt.close(ax.figure)
     html = run_report_html(back)
-    assert "Lower AB (model B)" in html and html.count("data:image/png;base64,") == 4
+    assert "<h3>Lower AB</h3>" in html and html.count("data:image/png;base64,") == 4
 
 
 def test_model_b_sweep(tmp_path):

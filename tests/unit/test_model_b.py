@@ -45,7 +45,8 @@ def test_free_conical_whirl_frequencies(base_b):
     assert np.max(np.abs(_tilt(res.dataset) - phi)) < 1e-7 * w0 / lam
     # The centre of mass stays put (no force), and the upper AB point follows h φ.
     assert np.max(np.abs(res.dataset.x0.values)) < 1e-15
-    assert np.max(np.abs(res.dataset.x.values + 1j * res.dataset.y.values
+    up = res.dataset.sel(station="upper")
+    assert np.max(np.abs(up.x.values + 1j * up.y.values
                          - r.bearing_distance_m * phi)) < 1e-7 * r.bearing_distance_m * w0 / lam
 
 
@@ -57,7 +58,8 @@ def test_free_cylindrical_motion_is_a_translation(base_b):
     t = ds.time.values
     assert np.allclose(ds.x0.values, 0.01 * t, atol=1e-14)
     assert np.allclose(ds.y0.values, -0.02 * t, atol=1e-14)
-    assert np.allclose(ds.x.values, ds.x_lower.values, atol=1e-14)  # no tilt
+    assert np.allclose(ds.x.sel(station="upper").values, ds.x.sel(station="lower").values,
+                       atol=1e-14)  # no tilt
     assert np.max(np.abs(ds.tilt_x.values)) < 1e-15
 
 
@@ -100,13 +102,13 @@ def test_energy_conserved_with_contact_at_either_bearing(base_b, which):
     })
     res = simulate(cfg)
     ds = res.dataset
-    n = res.summary["n_radial_contacts"] if which == "upper" else res.stats["n_radial_contacts_lower"]
+    n = res.summary[f"{which}_n_radial_contacts"]
     assert n >= 3
     r = cfg.rotor
     kin = (0.5 * r.mass_kg * (ds.vx0.values**2 + ds.vy0.values**2)
            + 0.5 * r.transverse_inertia_kg_m2 * (ds.tilt_rate_x.values**2 + ds.tilt_rate_y.values**2))
     pair = BearingPair(cfg.auxiliary_bearing.row)
-    defl = ds.radial_deflection if which == "upper" else ds.radial_deflection_lower
+    defl = ds.radial_deflection.sel(station=which)
     V = np.array([_potential(pair, d) for d in defl.values[::10]])
     E = kin[::10] + V
     assert np.max(np.abs(E / E[0] - 1)) < 1e-6
@@ -124,10 +126,11 @@ def test_symmetric_rotor_with_static_unbalance_moves_cylindrically(base_b):
     ds = res.dataset
     assert res.summary["n_radial_contacts"] >= 2
     c = cfg.geometry.radial_clearance_m
-    assert np.max(np.abs(ds.x.values - ds.x_lower.values)) < 1e-6 * c
-    assert np.max(np.abs(ds.y.values - ds.y_lower.values)) < 1e-6 * c
-    assert np.max(np.abs(ds.normal_force.values - ds.normal_force_lower.values)) < 1e-6 * float(
-        ds.normal_force.max())
+    up, low = ds.sel(station="upper"), ds.sel(station="lower")
+    assert np.max(np.abs(up.x.values - low.x.values)) < 1e-6 * c
+    assert np.max(np.abs(up.y.values - low.y.values)) < 1e-6 * c
+    assert np.max(np.abs(up.normal_force.values - low.normal_force.values)) < 1e-6 * float(
+        up.normal_force.max())
 
 
 def test_model_b_with_the_centre_held_reproduces_model_a(preset):

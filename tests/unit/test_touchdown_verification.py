@@ -34,9 +34,9 @@ def test_v12_free_unbalance_response(preset):
     lam = r.polar_inertia_kg_m2 * W / r.transverse_inertia_kg_m2
     assert lam == pytest.approx(436.3, abs=0.1)
     assert abs(A) == pytest.approx(0.25e-3, rel=1e-9)
-    t = res.dataset.time.values
+    t = res.dataset.isel(station=0).time.values
     u = A * (np.exp(1j * W * t) - (1 - W / lam) - (W / lam) * np.exp(1j * lam * t))
-    num = res.dataset.x.values + 1j * res.dataset.y.values
+    num = res.dataset.isel(station=0).x.values + 1j * res.dataset.isel(station=0).y.values
     assert np.max(np.abs(num - u)) < 1e-6 * abs(A)
     assert res.summary["n_radial_contacts"] == 0
 
@@ -47,12 +47,12 @@ def test_compiled_dp5_agrees_with_scipy_rk45_on_a_contact_free_segment(preset):
     p = pack_parameters(cfg)
     y0 = initial_state(cfg)
     f = python_rhs(p, initial_mode(y0, p, 0.0))
-    t_eval = res.dataset.time.values
+    t_eval = res.dataset.isel(station=0).time.values
     ref = solve_ivp(f, (0.0, 0.02), y0, method="RK45", rtol=1e-6, atol=1e-10, t_eval=t_eval)
     amp = 0.5e-3
-    assert np.max(np.abs(ref.y[L.S_X] - res.dataset.x.values)) < 1e-3 * amp
-    assert np.max(np.abs(ref.y[L.S_Y] - res.dataset.y.values)) < 1e-3 * amp
-    assert np.max(np.abs(ref.y[L.S_Z] - res.dataset.z.values)) < 1e-6 * 2e-3
+    assert np.max(np.abs(ref.y[L.S_X] - res.dataset.isel(station=0).x.values)) < 1e-3 * amp
+    assert np.max(np.abs(ref.y[L.S_Y] - res.dataset.isel(station=0).y.values)) < 1e-3 * amp
+    assert np.max(np.abs(ref.y[L.S_Z] - res.dataset.isel(station=0).z.values)) < 1e-6 * 2e-3
 
 
 def _steady_forward(preset, t_end=2.0, **over):
@@ -63,7 +63,7 @@ def _steady_forward(preset, t_end=2.0, **over):
 def test_v13_v14_synchronous_forward_whirl(preset):
     """V13: F_n ≈ (J_d − J_p)/l² Ω² r + U Ω²; V14: Ω̇ ≈ −T_IE/(J_p + J_IR)."""
     cfg, res = _steady_forward(preset)
-    ds = res.dataset.sel(time=slice(1.5, 2.0))
+    ds = res.dataset.isel(station=0).sel(time=slice(1.5, 2.0))
     r = cfg.rotor
     W = ds.spin_speed.values
     rr = ds.eccentricity.values
@@ -86,7 +86,7 @@ def test_v15_planetary_backward_whirl_limit(preset):
     cfg = preset.with_overrides({"auxiliary_bearing.friction_torque_coefficient": 2.0})
     res = simulate(cfg)
     assert res.termination == "backward_whirl"
-    ds = res.dataset.sel(time=slice(0.45, 0.5))
+    ds = res.dataset.isel(station=0).sel(time=slice(0.45, 0.5))
     W = ds.spin_speed.values
     rr = ds.eccentricity.values
     ad = ds.whirl_speed.values
@@ -112,7 +112,7 @@ def test_v16_energy_conserved_radial_only(preset):
     })
     res = simulate(cfg)
     assert res.summary["n_radial_contacts"] >= 3
-    ds = res.dataset
+    ds = res.dataset.isel(station=0)
     pair = BearingPair(cfg.auxiliary_bearing.row)
     Me = cfg.rotor.transverse_inertia_kg_m2 / cfg.rotor.bearing_distance_m**2
     E = 0.5 * Me * (ds.vx.values**2 + ds.vy.values**2)
@@ -130,7 +130,7 @@ def test_v16_energy_conserved_axial_only(preset):
     })
     res = simulate(cfg)
     assert res.summary["n_axial_contacts"] >= 2
-    ds = res.dataset
+    ds = res.dataset.isel(station=0)
     pair = BearingPair(cfg.auxiliary_bearing.row)
     m, g = cfg.rotor.mass_kg, cfg.gravity_m_s2
     E = 0.5 * m * ds.vz.values**2 + m * g * ds.z.values
@@ -144,7 +144,7 @@ def test_v16_friction_never_creates_energy(preset):
     """Every friction path dissipates (power ≥ 0, up to the stick drift correction), and the
     energy balance closes: kinetic + potential + dissipated − unbalance work = E(0)."""
     res = simulate(preset.with_overrides({"stop.t_end_s": 0.1}))
-    ds = res.dataset
+    ds = res.dataset.isel(station=0)
     powers = {
         "cylinder": -ds.tangential_friction.values * ds.sliding_velocity.values,
         "axial": -ds.axial_friction.values * ds.vz.values,
@@ -174,7 +174,7 @@ def test_v16_friction_never_creates_energy(preset):
 def test_paper_extreme_case_no_ring_torque_keeps_constant_whirl(preset):
     _, res = _steady_forward(preset, t_end=2.0,
                                **{"auxiliary_bearing.friction_torque_coefficient": 0.0})
-    ds = res.dataset
+    ds = res.dataset.isel(station=0)
     w1 = ds.whirl_speed.sel(time=slice(1.0, 1.1)).mean().item()
     w2 = ds.whirl_speed.sel(time=slice(1.9, 2.0)).mean().item()
     assert w1 > 0 and w2 == pytest.approx(w1, rel=1e-3)
@@ -185,4 +185,4 @@ def test_paper_extreme_case_huge_ring_torque_gives_backward_whirl(preset):
                                  "friction.coefficient": 0.3})
     res = simulate(cfg)
     assert res.termination == "backward_whirl"
-    assert res.dataset.whirl_speed.sel(time=slice(0.45, 0.5)).mean() < 0
+    assert res.dataset.isel(station=0).whirl_speed.sel(time=slice(0.45, 0.5)).mean() < 0

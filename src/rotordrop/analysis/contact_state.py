@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..config import Config
-from ..touchdown.output import blocks
+from ..config import Config, stations
+from ..touchdown.output import blocks, n_stations
 
 RADIAL_BAND_OF_CLEARANCE = 1e-3  # a flag may lag the geometry by 0.1 % of the clearance ...
 AXIAL_BAND_M = 1e-7  # ... or 0.1 µm axially
@@ -81,42 +81,29 @@ class _LongRuns:
             self.open = None
 
 
-def _lower_settings(cfg: Config) -> tuple[float, float]:
-    from ..config import lower_bearing_values
-
-    low = lower_bearing_values(cfg)
-    return float(low["clearance_m"]), float(low["mu"])
-
-
 def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     """Counts of output samples where a contact flag or its friction contradicts the geometry.
 
     Keys (each with a ``_first_s`` companion, the time of the first such sample, NaN if none):
     ``radial_off_penetrating``, ``axial_off_penetrating``, ``frictionless_sliding``,
-    ``cylinder_sliding_against_its_direction``, ``face_sliding_against_its_direction`` and, for
-    model B's lower AB, the ``_lower`` versions. Read block by block (bounded memory).
+    ``cylinder_sliding_against_its_direction``, ``face_sliding_against_its_direction``; a
+    station after the first has its own radial ones, ending ``_at_<station>``. Read block by
+    block (bounded memory).
     """
     v_stick = cfg.solver.stick_velocity_m_s
-    c = cfg.geometry.radial_clearance_m
-    lower = "radial_contact_lower" in ds
-    c_l, mu_l = _lower_settings(cfg) if lower else (0.0, 0.0)
-    slips = [(flag, slot, velocity) for flag, slot, velocity in (
-        ("radial_contact", "cylinder_mode", "sliding_velocity"),
-        ("axial_contact", "face_mode", "face_slip_velocity"),
-        ("radial_contact_lower", "cylinder_mode_lower", "sliding_velocity_lower"))
-        if slot in ds and velocity in ds and flag in ds]
-    names = {"time", "radial_contact", "radial_deflection", "axial_contact", "axial_deflection"}
-    if cfg.friction.coefficient > 0.0:
-        names |= {"normal_force", "sliding_velocity", "tangential_friction"}
-    for trio in slips:
-        names |= set(trio)
-    if lower:
-        names |= {"radial_contact_lower", "radial_deflection_lower", "normal_force_lower",
-                  "sliding_velocity_lower", "tangential_friction_lower"}
+    sts = stations(cfg)[: n_stations(ds)]
+    radial = [(st, "" if st.index == 0 else f"_at_{st.name}") for st in sts]
+    station_names = ["radial_contact", "radial_deflection", "normal_force", "sliding_velocity",
+                     "tangential_friction", "cylinder_mode"]
+    names = ["time", *station_names, "axial_contact", "axial_deflection", "face_mode",
+             "face_slip_velocity"]
+    names = [name for name in names if name in ds]
     counts: dict[str, int] = {}
     first: dict[str, float] = {}
-    runs = {f"{slot.replace('_mode', '')}_sliding_against_its_direction": _LongRuns(WRONG_WAY_SLIP_S)
-            for _, slot, _ in slips}
+    runs = {f"cylinder_sliding_against_its_direction{at}": _LongRuns(WRONG_WAY_SLIP_S)
+            for _, at in radial if "cylinder_mode" in ds}
+    if "face_mode" in ds:
+        runs["face_sliding_against_its_direction"] = _LongRuns(WRONG_WAY_SLIP_S)
 
     def tally(name: str, t: np.ndarray, bad: np.ndarray) -> None:
         idx = np.flatnonzero(bad)
@@ -125,30 +112,29 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
             first[name] = float(t[idx[0]])
         counts.setdefault(name, 0)
 
-    for _, _, var in blocks(ds, sorted(names)):
+    def wrong_way(key: str, t, flag, mode, velocity) -> None:
+        # A slipping interface must slip the way its mode says, or its friction creates energy.
+        runs[key].add(t, (flag == 1) & (mode != 0) & (mode * velocity < -v_stick))
+
+    for _, _, var in blocks(ds, names, station=None):
         t = var["time"]
-        # The deflections are the solver's own observables (r − c and −(z + g_a), clipped at 0).
-        tally("radial_off_penetrating", t, (var["radial_contact"] == 0)
-              & (var["radial_deflection"] > RADIAL_BAND_OF_CLEARANCE * c))
         tally("axial_off_penetrating", t, (var["axial_contact"] == 0)
               & (var["axial_deflection"] > AXIAL_BAND_M))
-        if cfg.friction.coefficient > 0.0:
-            tally("frictionless_sliding", t, (var["radial_contact"] == 1)
-                  & (var["normal_force"] > 0.0) & (np.abs(var["sliding_velocity"]) > v_stick)
-                  & (var["tangential_friction"] == 0.0))
-        # A slipping interface must slip the way its mode says, or its friction creates energy.
-        for flag, slot, velocity in slips:
-            m = var[slot]
-            runs[f"{slot.replace('_mode', '')}_sliding_against_its_direction"].add(
-                t, (var[flag] == 1) & (m != 0) & (m * var[velocity] < -v_stick))
-        if lower:
-            tally("radial_off_penetrating_lower", t, (var["radial_contact_lower"] == 0)
-                  & (var["radial_deflection_lower"] > RADIAL_BAND_OF_CLEARANCE * c_l))
-            if mu_l > 0.0:
-                tally("frictionless_sliding_lower", t, (var["radial_contact_lower"] == 1)
-                      & (var["normal_force_lower"] > 0.0)
-                      & (np.abs(var["sliding_velocity_lower"]) > v_stick)
-                      & (var["tangential_friction_lower"] == 0.0))
+        if "face_mode" in var:
+            wrong_way("face_sliding_against_its_direction", t, var["axial_contact"],
+                      var["face_mode"], var["face_slip_velocity"])
+        for st, at in radial:
+            v = {name: _column(var[name], st.index) for name in station_names if name in var}
+            # The deflections are the solver's own observables (r − c and −(z + g_a), clipped).
+            tally(f"radial_off_penetrating{at}", t, (v["radial_contact"] == 0)
+                  & (v["radial_deflection"] > RADIAL_BAND_OF_CLEARANCE * st.clearance_m))
+            if st.mu > 0.0:
+                tally(f"frictionless_sliding{at}", t, (v["radial_contact"] == 1)
+                      & (v["normal_force"] > 0.0) & (np.abs(v["sliding_velocity"]) > v_stick)
+                      & (v["tangential_friction"] == 0.0))
+            if "cylinder_mode" in v:
+                wrong_way(f"cylinder_sliding_against_its_direction{at}", t, v["radial_contact"],
+                          v["cylinder_mode"], v["sliding_velocity"])
     out: dict[str, Any] = {}
     for name, count in counts.items():
         out[name] = count
@@ -158,6 +144,11 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
         out[name] = r.count
         out[f"{name}_first_s"] = r.first
     return out
+
+
+def _column(values: np.ndarray, k: int) -> np.ndarray:
+    """Station ``k``'s samples of a block (a run file of one station may lack the dimension)."""
+    return values[:, k] if values.ndim == 2 else values
 
 
 def total_violations(counts: dict[str, Any]) -> int:

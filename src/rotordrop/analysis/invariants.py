@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..config import Config
+from ..config import Config, stations
+from ..models.common.layout import station_slot
 from ..touchdown.output import blocks
 from .contact_state import contact_state_violations
 
@@ -44,7 +45,7 @@ def _arrays(ds, names) -> dict[str, np.ndarray]:
 def _energy_names(cfg: Config) -> list[str]:
     names = ["vz", "z", "spin_speed", "inner_ring_speed", "vx", "vy"]
     if cfg.model == "B":
-        names += ["vx0", "vy0", "tilt_rate_x", "tilt_rate_y", "inner_ring_speed_lower"]
+        names += ["vx0", "vy0", "tilt_rate_x", "tilt_rate_y"]
     return names
 
 
@@ -54,23 +55,22 @@ def mechanical_energy(ds, cfg: Config) -> np.ndarray:
     Model A (model.md Eq. 2.2, 2.4-2.8): ½ M_e |v_AB|² + ½ m ż² + m g z + ½ J_p Ω² + ½ J_IR β̇²
     with M_e = J_d / l²; model B (Eq. 2.3): ½ m |v_G|² + ½ J_d |ψ̇|² + ½ m ż² + m g z + ½ J_p Ω²
     + ½ J_IR β̇² per AB. The gyroscopic terms do no work. ``ds``: a run's dataset, or a block
-    of its variables (name → array).
+    of its variables (name → array; a station variable with a column per station).
     """
     var = _arrays(ds, _energy_names(cfg))
     r = cfg.rotor
     m, g = r.mass_kg, cfg.gravity_m_s2
+    sts = stations(cfg)
+    ring = np.asarray(var["inner_ring_speed"]).reshape(len(var["vz"]), -1)
     e = (0.5 * m * var["vz"] ** 2 + m * g * var["z"]
          + 0.5 * r.polar_inertia_kg_m2 * var["spin_speed"] ** 2
-         + 0.5 * cfg.auxiliary_bearing.ring_inertia_kg_m2 * var["inner_ring_speed"] ** 2)
+         + 0.5 * sts[0].bearing.ring_inertia_kg_m2 * ring[:, 0] ** 2)
     if cfg.model == "B":
-        from ..config import lower_bearing_values
-
         e = e + (0.5 * m * (var["vx0"] ** 2 + var["vy0"] ** 2)
                  + 0.5 * r.transverse_inertia_kg_m2 * (var["tilt_rate_x"] ** 2
                                                        + var["tilt_rate_y"] ** 2))
-        if "inner_ring_speed_lower" in var:
-            j_l = lower_bearing_values(cfg)["bearing"].ring_inertia_kg_m2
-            e = e + 0.5 * j_l * var["inner_ring_speed_lower"] ** 2
+        for st in sts[1:]:
+            e = e + 0.5 * st.bearing.ring_inertia_kg_m2 * ring[:, st.index] ** 2
         return e
     m_e = r.transverse_inertia_kg_m2 / r.bearing_distance_m ** 2
     return e + 0.5 * m_e * (var["vx"] ** 2 + var["vy"] ** 2)
@@ -100,9 +100,15 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     """The reasons this run is not a valid result (empty: every invariant holds). The samples
     are read block by block, so any run length is checked in bounded memory."""
     reasons: list[str] = []
-    n_rc = int(summary.get("n_radial_contacts", 0))
+    # Radial contacts at any station (the contact time and the machine's verdict are of all).
+    sts = stations(cfg)
+    n_rc = sum(int(summary.get(f"{st.name}_n_radial_contacts",
+                               summary.get("n_radial_contacts", 0) if st.index == 0 else 0))
+               for st in sts)
+    firsts = [float(stats.get(station_slot("first_radial_contact_s", st.index), float("nan")))
+              for st in sts]
+    first = min(firsts, key=lambda t: (np.isnan(t), t))
     t_rc = float(stats.get("contact_time_s", 0.0))
-    first = float(stats.get("first_radial_contact_s", float("nan")))
     if (n_rc > 0) != (t_rc > 0.0) and not (n_rc > 0 and first >= stats.get("t_reached_s", 0.0)):
         reasons.append(f"contact bookkeeping: {n_rc} radial contacts counted but {t_rc:.6g} s "
                        "in radial contact")
@@ -127,7 +133,7 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     # First the energy turned over, which sets the tolerance (the first and last samples, and
     # one pass over the unbalance work).
     names = [k for k in ("time", *_energy_names(cfg), *BALANCE_NAMES) if k in ds.variables]
-    e0 = float(mechanical_energy(next(blocks(ds, names, rows=1))[2], cfg)[0])
+    e0 = float(mechanical_energy(next(blocks(ds, names, rows=1, station=None))[2], cfg)[0])
     n = ds.sizes["time"]
     w_u_max = max(float(np.max(np.abs(v["work_unbalance"])))
                   for *_, v in blocks(ds, ["work_unbalance"]))
@@ -142,7 +148,7 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     spin0 = other0 = z0 = None
     wu_run, z_run = -np.inf, np.inf
     spin_over = None
-    for _, _, v in blocks(ds, names):
+    for _, _, v in blocks(ds, names, station=None):
         t = v["time"]
         mech = mechanical_energy(v, cfg)
         residual, _ = energy_balance(v, cfg, mech, e0)

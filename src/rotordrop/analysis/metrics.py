@@ -13,7 +13,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..config import Config
+from ..config import Config, Station, stations
+from ..models.common.layout import station_slot
 from ..touchdown import output
 from ..touchdown.output import blocks, column_max, n_samples, read
 from ..touchdown.whirl import WhirlVerdict, classify_whirl, filter_length_s, filtered_whirl_speed
@@ -37,13 +38,15 @@ def sample_interval(ds: xr.Dataset) -> float:
     return float(tt[1].values - tt[0].values) if tt.shape[0] > 1 else 1.0
 
 
-def whirl_speed_rows(ds: xr.Dataset, angle: str, a: int, b: int, filter_s: float) -> np.ndarray:
+def whirl_speed_rows(ds: xr.Dataset, angle: str, a: int, b: int, filter_s: float,
+                     station: int = 0) -> np.ndarray:
     """The filtered whirl speed of samples a … b − 1, reading only them and the filter's reach
     (the same numbers as ``filtered_whirl_speed`` over the whole run)."""
     n = n_samples(ds)
     halo = int(np.ceil(0.5 * filter_s / sample_interval(ds))) + 2
     lo, hi = max(a - halo, 0), min(b + halo, n)
-    w = filtered_whirl_speed(read(ds, "time", lo, hi), read(ds, angle, lo, hi), filter_s)
+    w = filtered_whirl_speed(read(ds, "time", lo, hi), read(ds, angle, lo, hi, station),
+                             filter_s)
     return w[a - lo : b - lo]
 
 
@@ -53,28 +56,30 @@ def _rows_from(ds: xr.Dataset, t0: float) -> int:
     return int(np.searchsorted(np.asarray(t), t0, side="left"))
 
 
-def classify_window(ds: xr.Dataset, cfg: Config, suffix: str, t0: float, t1: float,
+def classify_window(ds: xr.Dataset, cfg: Config, station: int, t0: float, t1: float,
                     had_contact: bool) -> WhirlVerdict:
-    """``classify_whirl`` over [t0, t1], reading only the window and the filter's reach."""
+    """``classify_whirl`` of station ``station`` over [t0, t1], reading only the window and the
+    filter's reach."""
     f = filter_length_s(cfg)
     dt = sample_interval(ds)
     i0 = max(int(np.floor((t0 - 0.5 * f) / dt)) - 3, 0)
     i1 = int(np.floor((t1 + 1e-12) / dt)) + 3
-    names = ("time", "whirl_angle" + suffix, "inner_ring_speed" + suffix, "spin_speed")
+    names = ("time", "whirl_angle", "inner_ring_speed", "spin_speed")
     if had_contact and i0 + 2 > n_samples(ds):  # a window after the run: no direction in it
         return WhirlVerdict("irregular", "irregular", NAN, 0)
     return classify_whirl(
-        *(read(ds, v, i0, i1) for v in names), t0, t1, filter_s=f, had_contact=had_contact,
+        *(read(ds, v, i0, i1, station) for v in names), t0, t1, filter_s=f,
+        had_contact=had_contact,
         ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s)
 
 
 def whirl_verdicts(ds: xr.Dataset, cfg: Config, t_end: float, had_contact: bool,
-                   suffix: str = "") -> tuple[WhirlVerdict, WhirlVerdict]:
-    """(verdict at the check window, verdict over the end window) for the AB named by ``suffix``."""
+                   station: int = 0) -> tuple[WhirlVerdict, WhirlVerdict]:
+    """(verdict at the check window, verdict over the end window) at station ``station``."""
     t_last = float(read(ds, "time", n_samples(ds) - 1)[0])
     t0, t1 = verdict_window(cfg, t_end)
-    at_check = classify_window(ds, cfg, suffix, t0, t1, had_contact)
-    final = classify_window(ds, cfg, suffix, max(t_last - cfg.analysis.final_window_s, 0.0),
+    at_check = classify_window(ds, cfg, station, t0, t1, had_contact)
+    final = classify_window(ds, cfg, station, max(t_last - cfg.analysis.final_window_s, 0.0),
                             t_last, had_contact)
     return at_check, final
 
@@ -175,133 +180,49 @@ def touchdown_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float]) -> d
     """Metrics that other parts rely on (keys documented in the analysis issue), flat and
     JSON-ready; NaN where a metric does not exist for this run.
 
-    Read block by block (``BLOCK_ROWS`` samples, the filter's reach around each), so a run of
-    any length is analysed in bounded memory; a run of up to one block gives exactly the
-    numbers of whole-array arithmetic."""
+    Every station's metrics (``station_metrics``) are under its name (``upper_…``,
+    ``lower_…``); the first station's are also under the bare keys, so a one-bearing study reads
+    as the paper's, except the whirl verdict, which is the machine's: the most severe of its
+    stations (the stop rule reads every station). Read block by block (``BLOCK_ROWS`` samples,
+    the filter's reach around each), so a run of any length is analysed in bounded memory; a
+    run of up to one block gives exactly the numbers of whole-array arithmetic."""
     a = cfg.analysis
     n = n_samples(ds)
-    f_s = filter_length_s(cfg)
     t_last = float(read(ds, "time", n - 1)[0])
     t_end = float(stats.get("t_reached_s", t_last))
-    had_contact = bool(np.isfinite(stats.get("first_radial_contact_s", NAN)))
-    verdict, final = whirl_verdicts(ds, cfg, t_end, had_contact)
     i_end = _rows_from(ds, t_last - a.final_window_s - 1e-12)
-    fin = _Stats3()
-    for i in range(i_end, n, output.BLOCK_ROWS):
-        fin.add(whirl_speed_rows(ds, "whirl_angle", i, min(i + output.BLOCK_ROWS, n), f_s))
-    steady_speed = fin.result()[0]
-    t0 = stats.get("first_radial_contact_s", NAN)
-    i_after = _rows_from(ds, t0) if had_contact else n
-    n_after = n - i_after
-
-    def t_at(i: int) -> float:
-        return float(read(ds, "time", i_after + i, i_after + i + 1)[0])
-
-    def w_rows(i: int, j: int) -> np.ndarray:
-        return whirl_speed_rows(ds, "whirl_angle", i_after + i, i_after + j, f_s)
-
-    tt = tt_s = NAN
-    if final.direction == "forward":
-        tt = transition_time_paper_rows(n_after, t_at, w_rows, a.transition_horizon_s,
-                                        a.final_window_s, a.transition_tolerance)
-        tt_s = transition_time_sliding_rows(n_after, t_at, w_rows, a.transition_window_s,
-                                            a.transition_tolerance)
-    all_w, steady_w = _Stats3(), _Stats3()
-    i_steady = _rows_from(ds, tt) if np.isfinite(tt) else n
-    for i in range(i_after, n, output.BLOCK_ROWS):
-        j = min(i + output.BLOCK_ROWS, n)
-        w = whirl_speed_rows(ds, "whirl_angle", i, j, f_s)
-        all_w.add(w)
-        steady_w.add(w[max(i_steady - i, 0):])
-    all_mean, all_min, all_max = all_w.result()
-    st_mean, st_min, st_max = steady_w.result()
     windows = [list(map(float, win)) for win in a.force_windows_s]
-    peaks = ("normal_force_peak", "tangential_friction_peak", "axial_force_peak")
-    win_max = {k: _WindowMaxima(windows, t_end) for k in peaks}
-    early_max = _WindowMaxima([[0.0, a.early_window_s]], t_end)
-    onsets = {k: _WindowOnsets(windows, t_end) for k in ("axial_contact", "radial_contact")}
-    early_on = _WindowOnsets([[0.0, a.early_window_s]], t_end)
-    t_above = NAN
-    maxima = {k: 0.0 for k in ("normal_force_peak", "max_ball_load_peak", "radial_deflection_peak",
-                               "axial_deflection_peak")}
-    for _, _, v in blocks(ds, ["time", *peaks, "axial_contact", "radial_contact",
-                                  "max_ball_load_peak", "radial_deflection_peak",
+    fz_win = _WindowMaxima(windows, t_end)
+    onsets = _WindowOnsets(windows, t_end)
+    max_da = 0.0
+    for _, _, v in blocks(ds, ["time", "axial_force_peak", "axial_contact",
                                   "axial_deflection_peak"]):
-        t = v["time"]
-        for k in peaks:
-            win_max[k].add(t, v[k])
-        early_max.add(t, v["normal_force_peak"])
-        for k in onsets:
-            onsets[k].add(t, v[k])
-        early_on.add(t, v["radial_contact"])
-        if not np.isfinite(t_above):
-            t_above = first_time_above(t, v["normal_force_peak"], a.force_threshold_N)
-        for k in maxima:
-            maxima[k] = max(maxima[k], float(v[k].max(initial=0.0)))
-    fn_win = win_max["normal_force_peak"].result()
-    ff_win = win_max["tangential_friction_peak"].result()
-    fz_win = win_max["axial_force_peak"].result()
-    C = float(cfg.auxiliary_bearing.rated_dynamic_load_N)
-    C0 = float(cfg.auxiliary_bearing.rated_static_load_N)
-    fn_max = float(max(stats.get("max_normal_force_N", 0.0), maxima["normal_force_peak"]))
-    n_ax = int(stats.get("n_axial_contacts", 0))
-    bearing = cfg.auxiliary_bearing.bearing()
-    q_valid = getattr(bearing, "row", bearing).validity_ball_load_N
+        fz_win.add(v["time"], v["axial_force_peak"])
+        onsets.add(v["time"], v["axial_contact"])
+        max_da = max(max_da, float(v["axial_deflection_peak"].max(initial=0.0)))
     last = {k: float(read(ds, k, n - 1)[0]) for k in (
         *(f"energy_{path}" for path in ENERGY_PATHS), "work_unbalance")}
+    sts = stations(cfg)
+    per = [station_metrics(ds, cfg, stats, st, windows, t_end) for st in sts]
     out: dict[str, Any] = {
-        "whirl_direction": verdict.direction,
-        "whirl_kind": verdict.kind,
         "whirl_verdict_window_s": list(verdict_window(cfg, t_end)),
-        "final_whirl_direction": final.direction,
-        "final_whirl_kind": final.kind,
-        "whirl_filter_s": f_s,
-        "transition_time_s": tt,
-        "transition_time_sliding_s": tt_s,
-        "whirl_speed_all_mean_rad_s": all_mean,
-        "whirl_speed_all_min_rad_s": all_min,
-        "whirl_speed_all_max_rad_s": all_max,
-        "whirl_speed_steady_mean_rad_s": st_mean,
-        "whirl_speed_steady_min_rad_s": st_min,
-        "whirl_speed_steady_max_rad_s": st_max,
-        "whirl_speed_final_rad_s": steady_speed,
-        "whirl_speed_at_check_rad_s": (verdict.mean_whirl_speed_rad_s
-                                       if t_end >= cfg.stop.whirl_check_time_s - 1e-12 else NAN),
+        "whirl_filter_s": filter_length_s(cfg),
         "force_windows_s": windows,
-        "max_normal_force_by_window_N": fn_win,
-        "max_tangential_force_by_window_N": ff_win,
-        "max_axial_force_by_window_N": fz_win,
-        "rated_dynamic_load_N": float(C),
-        "rated_static_load_N": float(C0),
-        "max_normal_force_over_C": fn_max / C,
-        "max_normal_force_over_C0": fn_max / C0,
-        "max_normal_force_over_C_by_window": [f / C for f in fn_win],
-        "exceeds_rated_dynamic_load": bool(fn_max > C),
-        "exceeds_rated_static_load": bool(fn_max > C0),
-        "max_ball_load_N": maxima["max_ball_load_peak"],
-        "validity_ball_load_N": float(q_valid),
-        "max_radial_deflection_m": maxima["radial_deflection_peak"],
-        "final_radial_deflection_m": column_max(ds, "radial_deflection_peak", i_end),
-        "max_axial_deflection_m": maxima["axial_deflection_peak"],
-        "n_axial_bounces": max(n_ax - 1, 0),
-        "n_axial_contacts_by_window": onsets["axial_contact"].result(),
-        "n_radial_contacts_by_window": onsets["radial_contact"].result(),
-        "n_radial_contacts_early": early_on.result()[0],
-        "max_normal_force_early_N": early_max.result()[0],
-        "first_time_above_force_threshold_s": t_above,
+        **per[0],
+        "max_axial_force_by_window_N": fz_win.result(),
+        "max_axial_deflection_m": max_da,
+        "n_axial_bounces": max(int(stats.get("n_axial_contacts", 0)) - 1, 0),
+        "n_axial_contacts_by_window": onsets.result(),
         "steady_axial_position_m": _tail_mean(ds, "z", i_end),
     }
     for path in ENERGY_PATHS:
         out[f"energy_{path}_J"] = last[f"energy_{path}"]
     out["unbalance_work_J"] = last["work_unbalance"]
-    if "whirl_angle_lower" in ds:
-        out.update(lower_bearing_metrics(ds, cfg, stats, windows, t_end))
-        # The machine's verdict is the worse of its two ABs (the stop rule reads both).
-        out["upper_whirl_direction"] = out["whirl_direction"]
-        out["upper_whirl_kind"] = out["whirl_kind"]
-        for key in ("whirl_direction", "whirl_kind"):
-            pair = (out[key], out[f"lower_{key}"])
-            out[key] = min(pair, key=WHIRL_SEVERITY.index)
+    for st, m in zip(sts, per, strict=True):
+        out.update({f"{st.name}_{k}": v for k, v in m.items()})
+    # The machine's verdict is the worst of its stations'.
+    for key in ("whirl_direction", "whirl_kind"):
+        out[key] = min((m[key] for m in per), key=WHIRL_SEVERITY.index)
     return out
 
 
@@ -312,51 +233,111 @@ ENERGY_PATHS = ("cylinder_friction", "axial_friction", "face_friction", "ring_fr
 WHIRL_SEVERITY = ("backward", "dry_whip", "backward_rub", "irregular", "forward", "no_contact")
 
 
-def lower_bearing_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float],
-                          windows: list[list[float]], t_end: float) -> dict[str, Any]:
-    """Model B's lower AB: the same judgement as the upper one, keys prefixed ``lower_``."""
-    from ..config import lower_bearing_values
-
+def station_metrics(ds: xr.Dataset, cfg: Config, stats: dict[str, float], st: Station,
+                    windows: list[list[float]], t_end: float) -> dict[str, Any]:
+    """One station's metrics, under the bare keys: its whirl (verdict, transition time, whirl
+    speeds), its forces by window against its bearing's ratings, its deflections and ball
+    loads, its contacts (the solver's facts of it, such as its first contact, are in the
+    summary already: ``touchdown.result.station_facts``)."""
     a = cfg.analysis
+    k = st.index
     n = n_samples(ds)
     f_s = filter_length_s(cfg)
-    had = bool(np.isfinite(stats.get("first_radial_contact_lower_s", NAN)))
-    verdict, final = whirl_verdicts(ds, cfg, t_end, had, "_lower")
     t_last = float(read(ds, "time", n - 1)[0])
+    t0 = float(stats.get(station_slot("first_radial_contact_s", k), NAN))
+    had_contact = bool(np.isfinite(t0))
+    verdict, final = whirl_verdicts(ds, cfg, t_end, had_contact, k)
     i_end = _rows_from(ds, t_last - a.final_window_s - 1e-12)
+
+    def w_of(i: int, j: int) -> np.ndarray:
+        return whirl_speed_rows(ds, "whirl_angle", i, j, f_s, k)
+
     fin = _Stats3()
     for i in range(i_end, n, output.BLOCK_ROWS):
-        j = min(i + output.BLOCK_ROWS, n)
-        fin.add(whirl_speed_rows(ds, "whirl_angle_lower", i, j, f_s))
-    ab = lower_bearing_values(cfg)["bearing"]
-    C = float(ab.rated_dynamic_load_N)
-    C0 = float(ab.rated_static_load_N)
-    fn_acc = _WindowMaxima(windows, t_end)
-    ff_acc = _WindowMaxima(windows, t_end)
-    for _, _, v in blocks(ds, ["time", "normal_force_lower_peak",
-                                  "tangential_friction_lower_peak"]):
-        fn_acc.add(v["time"], v["normal_force_lower_peak"])
-        ff_acc.add(v["time"], v["tangential_friction_lower_peak"])
-    fn_max = column_max(ds, "normal_force_lower_peak")
+        fin.add(w_of(i, min(i + output.BLOCK_ROWS, n)))
+    i_after = _rows_from(ds, t0) if had_contact else n
+    n_after = n - i_after
+
+    def t_at(i: int) -> float:
+        return float(read(ds, "time", i_after + i, i_after + i + 1)[0])
+
+    def w_rows(i: int, j: int) -> np.ndarray:
+        return w_of(i_after + i, i_after + j)
+
+    tt = tt_s = NAN
+    if final.direction == "forward":
+        tt = transition_time_paper_rows(n_after, t_at, w_rows, a.transition_horizon_s,
+                                        a.final_window_s, a.transition_tolerance)
+        tt_s = transition_time_sliding_rows(n_after, t_at, w_rows, a.transition_window_s,
+                                            a.transition_tolerance)
+    all_w, steady_w = _Stats3(), _Stats3()
+    i_steady = _rows_from(ds, tt) if np.isfinite(tt) else n
+    for i in range(i_after, n, output.BLOCK_ROWS):
+        w = w_of(i, min(i + output.BLOCK_ROWS, n))
+        all_w.add(w)
+        steady_w.add(w[max(i_steady - i, 0):])
+    all_mean, all_min, all_max = all_w.result()
+    st_mean, st_min, st_max = steady_w.result()
+    peaks = ("normal_force_peak", "tangential_friction_peak")
+    win_max = {p: _WindowMaxima(windows, t_end) for p in peaks}
+    early_max = _WindowMaxima([[0.0, a.early_window_s]], t_end)
+    onsets = _WindowOnsets(windows, t_end)
+    early_on = _WindowOnsets([[0.0, a.early_window_s]], t_end)
+    t_above = NAN
+    maxima = {p: 0.0 for p in ("normal_force_peak", "max_ball_load_peak",
+                               "radial_deflection_peak")}
+    for _, _, v in blocks(ds, ["time", *peaks, "radial_contact", "max_ball_load_peak",
+                                  "radial_deflection_peak"], station=k):
+        t = v["time"]
+        for p in peaks:
+            win_max[p].add(t, v[p])
+        early_max.add(t, v["normal_force_peak"])
+        onsets.add(t, v["radial_contact"])
+        early_on.add(t, v["radial_contact"])
+        if not np.isfinite(t_above):
+            t_above = first_time_above(t, v["normal_force_peak"], a.force_threshold_N)
+        for p in maxima:
+            maxima[p] = max(maxima[p], float(v[p].max(initial=0.0)))
+    fn_win = win_max["normal_force_peak"].result()
+    C = float(st.bearing.rated_dynamic_load_N)
+    C0 = float(st.bearing.rated_static_load_N)
+    # The solver's running maximum reads the first station's force (the wiring's force).
+    fn_max = float(max(stats.get("max_normal_force_N", 0.0) if k == 0 else 0.0,
+                       maxima["normal_force_peak"]))
+    bearing = st.bearing.bearing()
     return {
-        "lower_whirl_direction": verdict.direction,
-        "lower_whirl_kind": verdict.kind,
-        "lower_final_whirl_direction": final.direction,
-        "lower_final_whirl_kind": final.kind,
-        "lower_whirl_speed_final_rad_s": fin.result()[0],
-        "lower_first_radial_contact_s": float(stats.get("first_radial_contact_lower_s", NAN)),
-        "lower_n_radial_contacts": int(stats.get("n_radial_contacts_lower", 0)),
-        "lower_max_normal_force_N": fn_max,
-        "lower_max_normal_force_by_window_N": fn_acc.result(),
-        "lower_max_tangential_force_by_window_N": ff_acc.result(),
-        "lower_rated_dynamic_load_N": C,
-        "lower_rated_static_load_N": C0,
-        "lower_max_normal_force_over_C": fn_max / C,
-        "lower_exceeds_rated_dynamic_load": bool(fn_max > C),
-        "lower_exceeds_rated_static_load": bool(fn_max > C0),
-        "lower_max_radial_deflection_m": column_max(ds, "radial_deflection_lower_peak"),
-        "lower_max_ball_load_N": column_max(ds, "max_ball_load_lower_peak"),
-        "lower_final_inner_ring_speed_rad_s": float(read(ds, "inner_ring_speed_lower", n - 1)[0]),
+        "whirl_direction": verdict.direction,
+        "whirl_kind": verdict.kind,
+        "final_whirl_direction": final.direction,
+        "final_whirl_kind": final.kind,
+        "transition_time_s": tt,
+        "transition_time_sliding_s": tt_s,
+        "whirl_speed_all_mean_rad_s": all_mean,
+        "whirl_speed_all_min_rad_s": all_min,
+        "whirl_speed_all_max_rad_s": all_max,
+        "whirl_speed_steady_mean_rad_s": st_mean,
+        "whirl_speed_steady_min_rad_s": st_min,
+        "whirl_speed_steady_max_rad_s": st_max,
+        "whirl_speed_final_rad_s": fin.result()[0],
+        "whirl_speed_at_check_rad_s": (verdict.mean_whirl_speed_rad_s
+                                       if t_end >= cfg.stop.whirl_check_time_s - 1e-12 else NAN),
+        "max_normal_force_by_window_N": fn_win,
+        "max_tangential_force_by_window_N": win_max["tangential_friction_peak"].result(),
+        "rated_dynamic_load_N": C,
+        "rated_static_load_N": C0,
+        "max_normal_force_over_C": fn_max / C,
+        "max_normal_force_over_C0": fn_max / C0,
+        "max_normal_force_over_C_by_window": [f / C for f in fn_win],
+        "exceeds_rated_dynamic_load": bool(fn_max > C),
+        "exceeds_rated_static_load": bool(fn_max > C0),
+        "max_ball_load_N": maxima["max_ball_load_peak"],
+        "validity_ball_load_N": float(getattr(bearing, "row", bearing).validity_ball_load_N),
+        "max_radial_deflection_m": maxima["radial_deflection_peak"],
+        "final_radial_deflection_m": column_max(ds, "radial_deflection_peak", i_end, station=k),
+        "n_radial_contacts_by_window": onsets.result(),
+        "n_radial_contacts_early": early_on.result()[0],
+        "max_normal_force_early_N": early_max.result()[0],
+        "first_time_above_force_threshold_s": t_above,
     }
 
 

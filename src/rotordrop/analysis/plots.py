@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from ..config import stations
 from ..touchdown import output
 from ..touchdown.output import blocks, n_samples, read
 from ..touchdown.whirl import filter_length_s
@@ -70,8 +71,15 @@ def envelope(ds, values, i0: int, i1: int, columns: int = PLOT_COLUMNS):
     return t, val
 
 
-def _series(ds, name: str):
-    return lambda a, b: read(ds, name, a, b)
+def _series(ds, name: str, station: int = 0):
+    return lambda a, b: read(ds, name, a, b, station)
+
+
+def _station_labels(result) -> list[str]:
+    """Each station's label in a legend ("" when the machine has one station)."""
+    names = [str(n) for n in result.dataset["station"].values] if "station" in result.dataset \
+        else ["upper"]
+    return [""] if len(names) == 1 else [f"{n} AB" for n in names]
 
 
 def shade_out_of_validity(ax, ds, i0: int = 0, i1: int | None = None) -> None:
@@ -82,11 +90,12 @@ def shade_out_of_validity(ax, ds, i0: int = 0, i1: int | None = None) -> None:
         return
     t_all = np.asarray(ds.indexes["time"])
     gap = (t_all[i1 - 1] - t_all[i0]) / PLOT_COLUMNS
-    for name in ("valid", "valid_lower"):
-        if name not in ds:
-            continue
+    name = "valid"
+    if name not in ds:
+        return
+    for k in range(output.n_stations(ds)):
         spans: list[list[float]] = []
-        for a, _, v in blocks(ds, [name], i0=i0, i1=i1):
+        for a, _, v in blocks(ds, [name], i0=i0, i1=i1, station=k):
             bad = v[name] == 0
             edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(np.int8), [0]])))
             for s0, s1 in zip(edges[::2], edges[1::2], strict=True):
@@ -97,7 +106,7 @@ def shade_out_of_validity(ax, ds, i0: int = 0, i1: int | None = None) -> None:
                     spans.append([ta, tb])
         for i, (ta, tb) in enumerate(spans):
             ax.axvspan(ta, tb, color="C3", alpha=0.12, lw=0,
-                       label="outside the bearing model's range" if i == 0 and name == "valid"
+                       label="outside the bearing model's range" if i == 0 and k == 0
                        else None)
 
 
@@ -146,16 +155,18 @@ def plot_orbit(result, ax=None, window: Sequence[float] | None = None,
         windows = [window]
     if windows is None:
         windows = [(0.0, min(0.05, t_end)), (max(t_end - 0.05, 0.0), t_end)]
-    two = "x_lower" in ds
+    labels = _station_labels(result)
     for a, b in windows:
         part = _window(ds, (a, b))
-        ax.plot(part.x * 1e3, part.y * 1e3, lw=0.6, label=f"{'upper AB, ' if two else ''}{a:g}–{b:g} s")
-        if two:
-            ax.plot(part.x_lower * 1e3, part.y_lower * 1e3, lw=0.6, ls="--",
-                    label=f"lower AB, {a:g}–{b:g} s")
-    c = result.config.geometry.radial_clearance_m * 1e3
+        for k, name in enumerate(labels):
+            x, y = (part[v].isel(station=k) if "station" in part[v].dims else part[v]
+                    for v in ("x", "y"))
+            ax.plot(x * 1e3, y * 1e3, lw=0.6, ls="-" if k == 0 else "--",
+                    label=f"{name + ', ' if name else ''}{a:g}–{b:g} s")
     th = np.linspace(0.0, 2.0 * np.pi, 361)
-    ax.plot(c * np.cos(th), c * np.sin(th), "k--", lw=1.0, label=f"clearance c = {c:.3g} mm")
+    for c in sorted({st.clearance_m * 1e3 for st in stations(result.config)}):
+        ax.plot(c * np.cos(th), c * np.sin(th), "k--", lw=1.0, label=f"clearance c = {c:.3g} mm")
+    c = max(st.clearance_m for st in stations(result.config)) * 1e3
     drawn = [float(np.max(np.hypot(line.get_xdata(), line.get_ydata()), initial=0.0))
              for line in ax.get_lines()]
     r = max(c * 1.3, max(drawn, default=0.0) * 1.05)
@@ -172,19 +183,17 @@ def plot_normal_force(result, ax=None, window: Sequence[float] | None = None, ra
     ax = _axes(ax)
     ds = result.dataset
     i0, i1 = _rows(ds, window)
-    two = "normal_force_lower_peak" in ds
-    t, v = envelope(ds, _series(ds, "normal_force_peak"), i0, i1)
-    ax.semilogy(t, np.maximum(v, 1.0), lw=0.6,
-                label="F_n, upper AB (peak per sample)" if two else "F_n (peak per sample)")
-    if two:
-        t, v = envelope(ds, _series(ds, "normal_force_lower_peak"), i0, i1)
-        ax.semilogy(t, np.maximum(v, 1.0), lw=0.6, alpha=0.8, label="F_n, lower AB")
+    for k, name in enumerate(_station_labels(result)):
+        t, v = envelope(ds, _series(ds, "normal_force_peak", k), i0, i1)
+        ax.semilogy(t, np.maximum(v, 1.0), lw=0.6, alpha=1.0 if k == 0 else 0.8,
+                    label=f"F_n{', ' + name if name else ''}" + (" (peak per sample)" if k == 0
+                                                                 else ""))
     if rated:
-        ab = result.config.auxiliary_bearing
-        ax.axhline(ab.rated_dynamic_load_N, color="C3", ls="--", lw=1.0,
-                   label=f"C = {ab.rated_dynamic_load_N / 1e3:.1f} kN")
-        ax.axhline(ab.rated_static_load_N, color="C1", ls=":", lw=1.0,
-                   label=f"C0 = {ab.rated_static_load_N / 1e3:.1f} kN")
+        rated_lines = {(st.bearing.rated_dynamic_load_N, st.bearing.rated_static_load_N)
+                       for st in stations(result.config)}
+        for C, C0 in sorted(rated_lines):
+            ax.axhline(C, color="C3", ls="--", lw=1.0, label=f"C = {C / 1e3:.1f} kN")
+            ax.axhline(C0, color="C1", ls=":", lw=1.0, label=f"C0 = {C0 / 1e3:.1f} kN")
     t_last = float(read(ds, "time", i1 - 1, i1)[0]) if i1 > i0 else 0.0
     for a, _ in result.config.analysis.force_windows_s[1:]:
         if a < t_last:

@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from .._version import __version__
+from ..config import Config, stations
+from .summary import out_of_validity
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -78,8 +80,8 @@ def _figure(uri: str, caption: str) -> str:
 
 
 def rated_load_rows(result, prefix: str = "") -> tuple[list[list[Any]], list[str]]:
-    """Pass/fail of each window's maximum normal force against C and C0 (``prefix="lower_"``
-    for model B's lower AB)."""
+    """Pass/fail of each window's maximum normal force against C and C0 (``prefix``: a
+    station's, e.g. ``"lower_"``; none: the first station's)."""
     s = result.summary
     C, C0 = s[prefix + "rated_dynamic_load_N"], s[prefix + "rated_static_load_N"]
     rows, classes = [], []
@@ -100,21 +102,19 @@ def _finite(v: Any) -> bool:
     return isinstance(v, float) and math.isfinite(v)
 
 
-def _warnings(s: dict[str, Any]) -> list[str]:
+def _warnings(s: dict[str, Any], cfg: Config) -> list[str]:
     """The headline warnings: a result that is not valid, and results past the model's range."""
     out = []
     if not s.get("valid_result", False):
         out.append('<p class="warn"><b>Not a valid result:</b> '
                    + html.escape("; ".join(s.get("invalid_reasons", [])) or "no validity marker")
                    + "</p>")
-    for key, name in (("first_out_of_validity_s", "the auxiliary bearing"),
-                      ("lower_first_out_of_validity_s", "the lower auxiliary bearing")):
-        if _finite(s.get(key)):
-            out.append(f'<p class="warn"><b>From t = {_fmt(s[key])} s the results are outside '
-                       f"{name}'s model range</b> (ball load above the 4.2 GPa contact-stress load "
-                       "or deflection beyond the bearing's geometry): a real bearing is damaged "
-                       "first, and every later number is an extrapolation, not a prediction. The "
-                       "figures shade those intervals.</p>")
+    for name, t in out_of_validity(s, cfg):
+        out.append(f'<p class="warn"><b>From t = {_fmt(t)} s the results are outside '
+                   f"{name}'s model range</b> (ball load above the 4.2 GPa contact-stress load "
+                   "or deflection beyond the bearing's geometry): a real bearing is damaged "
+                   "first, and every later number is an extrapolation, not a prediction. The "
+                   "figures shade those intervals.</p>")
     return out
 
 
@@ -126,11 +126,11 @@ def _run_section(result, source: str, level: int) -> list[str]:
     cfg, s = result.config, result.summary
     h, h2 = f"h{level}", f"h{level + 1}"
     rated_rows, rated_cls = rated_load_rows(result)
-    where = [name for name, key in (("upper", "exceeds_rated_dynamic_load"),
-                                    ("lower", "lower_exceeds_rated_dynamic_load")) if s.get(key)]
+    sts = stations(cfg)
+    where = [st.name for st in sts if s.get(_station_key(s, st, "exceeds_rated_dynamic_load"))]
     if not where:
         verdict = "stays within"
-    elif "lower_exceeds_rated_dynamic_load" in s:
+    elif len(sts) > 1:
         verdict = "<b>exceeds</b> (at the " + " and ".join(where) + f" AB{'s' if len(where) > 1 else ''})"
     else:
         verdict = "<b>exceeds</b>"
@@ -166,7 +166,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
     return [
         f"<{h}>{html.escape(cfg.case_name)}, {html.escape(tag)}</{h}>",
         f'<p class="meta">{html.escape(source)}</p>' if source else "",
-        *_warnings(s),
+        *_warnings(s, cfg),
         f"<p>The maximum normal force {verdict} the auxiliary bearing's rated dynamic "
         f"load; the whirl is <b>{html.escape(s['whirl_direction'])}</b> "
         f"({html.escape(str(s.get('whirl_kind', '')).replace('_', ' '))}, at the check window "
@@ -175,7 +175,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
         _table(["quantity", "value"], head),
         f"<{h2}>Normal force against the rated loads</{h2}>",
         _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rated_rows, rated_cls),
-        *_lower_section(result, h2),
+        *(line for st in stations(cfg)[1:] for line in _station_section(result, st, h2)),
         f"<{h2}>Figures</{h2}>",
         _figure(figure_png(plot_orbit(result)),
                 f"{tag}: orbit against the clearance circle (cf. paper Fig 4)"),
@@ -191,14 +191,23 @@ def _run_section(result, source: str, level: int) -> list[str]:
     ]
 
 
-def _lower_section(result, h2: str) -> list[str]:
-    if "lower_max_normal_force_by_window_N" not in result.summary:
-        return []
+def _station_key(s: dict[str, Any], st, key: str) -> str:
+    """A station's key in a summary: under its name, or the bare key of the first station of a
+    summary written before the stations' keys."""
+    named = f"{st.name}_{key}"
+    return named if named in s or st.index > 0 else key
+
+
+def _station_section(result, st, h2: str) -> list[str]:
+    """The rated-load table and whirl of a station after the first."""
     s = result.summary
-    rows, cls = rated_load_rows(result, "lower_")
-    return [f"<{h2}>Lower AB (model B)</{h2}>",
-            f"<p>Whirl at the lower AB: <b>{html.escape(s['lower_whirl_direction'])}</b>; max radial "
-            f"deflection {_fmt(s['lower_max_radial_deflection_m'] * 1e3)} mm.</p>",
+    if f"{st.name}_max_normal_force_by_window_N" not in s:
+        return []
+    rows, cls = rated_load_rows(result, f"{st.name}_")
+    return [f"<{h2}>{html.escape(st.name.capitalize())} AB</{h2}>",
+            f"<p>Whirl at the {html.escape(st.name)} AB: "
+            f"<b>{html.escape(s[f'{st.name}_whirl_direction'])}</b>; max radial deflection "
+            f"{_fmt(s[f'{st.name}_max_radial_deflection_m'] * 1e3)} mm.</p>",
             _table(["window", "max F_n [N]", "F_n / C", "F_n / C0", "verdict"], rows, cls)]
 
 
@@ -234,7 +243,7 @@ def report_html(results: Sequence[Any], sources: Sequence[str] | None = None,
         for r in results:
             tag = f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}: "
             body += [w.replace('<p class="warn">', f'<p class="warn">{html.escape(tag)}', 1)
-                     for w in _warnings(r.summary)]
+                     for w in _warnings(r.summary, r.config)]
         body += ["<h2>Comparison</h2>", _table(header, rows)]
         for r, src in zip(results, sources, strict=True):
             body += _run_section(r, src, 2)

@@ -3,6 +3,10 @@ that make a run invalid (with the reasons)."""
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
+from ..config import Config, stations
 from ..touchdown.result import Result
 from .invariants import check_invariants
 from .metrics import touchdown_metrics
@@ -17,3 +21,18 @@ def analyse_run(res: Result) -> None:
     reasons += check_invariants(ds, cfg, res.summary, res.stats)
     res.summary["valid_result"] = not reasons
     res.summary["invalid_reasons"] = reasons
+
+
+def out_of_validity(summary: dict[str, Any], cfg: Config) -> list[tuple[str, float]]:
+    """(which auxiliary bearing, the time it left its model's range) of every station that did,
+    for the summary's, the CLI's and the report's warnings."""
+    sts = stations(cfg)
+    out = []
+    for st in sts:
+        t = summary.get(f"{st.name}_first_out_of_validity_s")
+        if t is None and st.index == 0:  # a summary written before the stations' keys
+            t = summary.get("first_out_of_validity_s")
+        if isinstance(t, float) and math.isfinite(t):
+            out.append(("the auxiliary bearing" if len(sts) == 1
+                        else f"the {st.name} auxiliary bearing", t))
+    return out

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
+
+if TYPE_CHECKING:
+    from ..config import Config
 
 from ._app import EXIT_INTERRUPTED, EXIT_NUMERICAL, app, check_outputs, check_plausible, fail
 
@@ -29,17 +32,13 @@ def summary_table(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def validity_warnings(summary: dict[str, Any]) -> list[str]:
+def validity_warnings(summary: dict[str, Any], cfg: Config) -> list[str]:
     """One warning line per AB whose bearing model was left during the run."""
-    out = []
-    for key, name in (("first_out_of_validity_s", "the auxiliary bearing"),
-                      ("lower_first_out_of_validity_s", "the lower auxiliary bearing")):
-        t = summary.get(key)
-        if isinstance(t, float) and math.isfinite(t):
-            out.append(f"warning: {name} left its model's range at t = {t:.4g} s (ball load above "
-                       "the 4.2 GPa contact-stress load or deflection beyond its geometry); results "
-                       "from then on are extrapolations, not predictions")
-    return out
+    from ..analysis.summary import out_of_validity
+
+    return [f"warning: {name} left its model's range at t = {t:.4g} s (ball load above the "
+            "4.2 GPa contact-stress load or deflection beyond its geometry); results from then "
+            "on are extrapolations, not predictions" for name, t in out_of_validity(summary, cfg)]
 
 
 def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
@@ -111,7 +110,7 @@ def simulate(
         typer.echo(summary_table(res.summary))
         if output is not None:
             typer.echo(f"run file: {output}")
-    for line in validity_warnings(res.summary):
+    for line in validity_warnings(res.summary, res.config):
         typer.echo(line, err=True)
     if res.is_numerical_failure:
         typer.echo(f"error: numerical failure ({res.termination}); the run file, if any, is marked "

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Config
+from ..config import Config, stations
 from ..models import get_model
 from ..models.common import layout as L
 from ..solver import layout as S
@@ -231,11 +231,8 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     ptr[S.PTR_RESERVE] = reserve
     peak = np.zeros(w.peak_obs.size)
     stats = np.zeros(L.N_STAT)
-    stats[L.ST_T_RC] = -1.0
-    stats[L.ST_T_AC] = -1.0
-    stats[L.ST_T_RC_L] = -1.0
-    stats[L.ST_T_INV] = -1.0
-    stats[L.ST_T_INV_L] = -1.0
+    for i in L.FIRST_TIME_STATS:  # "never" until it happens
+        stats[i] = -1.0
     f = np.zeros(n_state)
     o_cur = np.zeros(L.N_OBS)
     g_cur = np.zeros(L.N_EVENT)
@@ -364,12 +361,14 @@ def _state_reader(cfg: Config, sink, out_y: np.ndarray, ptr: np.ndarray):
     """``read(name, i0, i1)``: a state's samples, from the sink and the rows still buffered."""
     base = int(ptr[S.PTR_BASE])
 
-    def read(name: str, i0: int, i1: int) -> np.ndarray:
+    def read(name: str, i0: int, i1: int, station: int = 0) -> np.ndarray:
         parts = []
         if i0 < base:
-            parts.append(sink.read(name, i0, min(i1, base)))
+            v = sink.read(name, i0, min(i1, base))
+            parts.append(v[:, station] if v.ndim == 2 else v)
         if i1 > base:
-            j = state_index(cfg, name)
+            j = state_index(cfg, L.station_slot(name, station) if name in L.STATION_STATES
+                            else name)
             parts.append(out_y[max(i0, base) - base : i1 - base, j])
         return np.concatenate(parts) if len(parts) > 1 else parts[0]
 
@@ -387,16 +386,13 @@ def _backward_at_check(cfg: Config, read, stats: np.ndarray) -> bool:
     i0 = max(int(np.floor((t0 - 0.5 * filter_length_s(cfg)) / dt_out)) - 3, 0)
     i1 = read.n
     t_s = np.arange(i0, i1) * dt_out
-    bearings = [("", L.ST_T_RC)]
-    if cfg.model == "B" and cfg.lower_bearing.enabled:
-        bearings.append(("_lower", L.ST_T_RC_L))
     spin = read("spin_speed", i0, i1)
-    for suffix, st_first in bearings:
+    for st in stations(cfg):
         verdict = classify_whirl(
-            t_s, read("whirl_angle" + suffix, i0, i1), read("inner_ring_speed" + suffix, i0, i1),
+            t_s, read("whirl_angle", i0, i1, st.index), read("inner_ring_speed", i0, i1, st.index),
             spin, t0, t1, filter_s=filter_length_s(cfg),
             ring_stopped_speed_rad_s=cfg.stop.ring_stopped_fraction * cfg.initial_state.spin_speed_rad_s,
-            had_contact=stats[st_first] >= 0.0)
+            had_contact=stats[L.station_stat("first_radial_contact_s", st.index)] >= 0.0)
         if stops_run(verdict, cfg.stop.backward_whirl_rule):
             return True
     return False

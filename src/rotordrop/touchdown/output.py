@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from .._version import __version__
-from ..config import Config
+from ..config import Config, stations
 from ..models.common import layout as L
 from ..solver import layout as S
 
@@ -28,17 +28,26 @@ CHUNK_ROWS = 1 << 16
 LOG_ROWS = 4096
 COMPRESSION = {"compression": "gzip", "compression_opts": 1, "shuffle": True}
 TIME_ATTRS = {"units": "s", "long_name": "time since the drop"}
+STATION_ATTRS = {"long_name": "auxiliary-bearing station"}
 
 
 @dataclass(frozen=True)
 class Column:
-    """One time-series variable of the run: where its values come from in the kernel's rows."""
+    """One time-series variable of the run: where its values come from in the kernel's rows.
+
+    A station variable (``station`` True) has one index per station and the dimensions
+    (time, station); any other has one index and the dimension time."""
 
     name: str
     source: str  # "state", "obs", "mode", "peak", or "ab_x"/"ab_y" (model B's AB points)
-    index: int
+    index: tuple[int, ...]
     dtype: str
     attrs: dict[str, Any]
+    station: bool = False
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        return ("time", "station") if self.station else ("time",)
 
 
 # CF flag attributes of the discrete variables (CF 1.10 §3.5).
@@ -46,7 +55,7 @@ def _flags(name: str) -> dict[str, Any]:
     if name.startswith("valid"):
         return {"flag_values": np.array([0, 1], dtype="i1"),
                 "flag_meanings": "outside_model_range within_model_range"}
-    if name.endswith("contact") or name.endswith("contact_lower"):
+    if name.endswith("contact"):
         return {"flag_values": np.array([0, 1], dtype="i1"), "flag_meanings": "off on"}
     if name.startswith("ring_mode"):
         return {"flag_values": np.array([-1, 0, 1], dtype="i1"),
@@ -56,7 +65,24 @@ def _flags(name: str) -> dict[str, Any]:
 
 
 # Observables that are flags: stored as int8 with their flag attributes.
-FLAG_OBS = frozenset({"valid", "valid_lower"})
+FLAG_OBS = frozenset({"valid"})
+STATION_VARIABLES = frozenset((*L.STATION_STATES, *L.STATION_POINT, *L.STATION_OBS,
+                               *L.STATION_MODES, *L.STATION_PEAKS))
+# The kernels' slots of the stations after the first (read through their first station's name).
+_LATER_SLOTS = frozenset(L.station_slot(name, k) for name in STATION_VARIABLES
+                         for k in range(1, L.MAX_STATIONS))
+
+
+def _station_long_name(long: str) -> str:
+    for lead in ("upper AB ", "upper AB: ", "upper "):
+        if long.startswith(lead):
+            return long[len(lead):]
+    return long
+
+
+def station_names(cfg: Config) -> list[str]:
+    """The names of the case's stations: the run file's ``station`` coordinate."""
+    return [st.name for st in stations(cfg)]
 
 
 def columns(cfg: Config) -> list[Column]:
@@ -64,43 +90,43 @@ def columns(cfg: Config) -> list[Column]:
     from ..models.rigid_5dof import layout as LB
 
     model_b = cfg.model == "B"
-    lower = model_b and cfg.lower_bearing.enabled
+    n_st = len(stations(cfg))
     out: list[Column] = []
 
-    def add(name, source, index, dtype, unit, long):
-        attrs: dict[str, Any] = {"units": unit, "long_name": long}
-        if dtype == "i1":
-            attrs.update(_flags(name))
-        out.append(Column(name, source, index, dtype, attrs))
-
-    for j, (name, unit, long) in enumerate(LB.STATE_FIELDS_B if model_b else L.STATE_FIELDS):
-        if not (name.endswith("_lower") and not lower):
-            add(name, "state", j, "f8", unit, long)
-    if model_b:
-        # The AB points, so that every metric and figure reads model B as it reads model A.
-        for k, suffix in enumerate(("", "_lower")):
-            if suffix and not lower:
+    def add(fields, source):
+        where = {name: j for j, (name, _, _) in enumerate(fields)}
+        for j, (name, unit, long) in enumerate(fields):
+            if name in _LATER_SLOTS or name.startswith("margin_") or name in L.INTERNAL_OBS:
                 continue
-            where = "upper" if not suffix else "lower"
-            add("x" + suffix, "ab_x", k, "f8", "m", f"{where} AB-plane rotor position, x")
-            add("y" + suffix, "ab_y", k, "f8", "m", f"{where} AB-plane rotor position, y")
-    for j, (name, unit, long) in enumerate(L.OBS_FIELDS):
-        if name.startswith("margin_") or name in L.INTERNAL_OBS or (name in L.LOWER_OBS
-                                                                     and not lower):
-            continue
-        add(name, "obs", j, "i1" if name in FLAG_OBS else "f8", unit, long)
-    for j, (name, unit, long) in enumerate(LB.MODE_FIELDS_B if model_b else L.MODE_FIELDS):
-        if not (name.endswith("_lower") and not lower):
-            add(name, "mode", j, "i1", unit, long)
-    for j, (name, unit, long) in enumerate(L.PEAK_FIELDS):
-        if not (name.removesuffix("_peak") in L.LOWER_OBS and not lower):
-            add(name, "peak", j, "f8", unit, long)
+            dtype = "i1" if source == "mode" or name in FLAG_OBS else "f8"
+            attrs: dict[str, Any] = {"units": unit, "long_name": long}
+            if dtype == "i1":
+                attrs.update(_flags(name))
+            if name in STATION_VARIABLES:
+                attrs["long_name"] = _station_long_name(long)
+                index = tuple(where[L.station_slot(name, k)] for k in range(n_st))
+                out.append(Column(name, source, index, dtype, attrs, station=True))
+            else:
+                out.append(Column(name, source, (j,), dtype, attrs))
+        if source == "state" and model_b:
+            # The AB points, so that every metric and figure reads model B as it reads model A.
+            for axis in L.STATION_POINT:
+                out.append(Column(axis, f"ab_{axis}", tuple(range(n_st)), "f8",
+                                  {"units": "m", "long_name": f"AB-plane rotor position, {axis}"},
+                                  station=True))
+
+    add(LB.STATE_FIELDS_B if model_b else L.STATE_FIELDS, "state")
+    add(L.OBS_FIELDS, "obs")
+    add(LB.MODE_FIELDS_B if model_b else L.MODE_FIELDS, "mode")
+    add(L.PEAK_FIELDS, "peak")
     return out
 
 
 def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarray,
                  modes: np.ndarray, peaks: np.ndarray) -> dict[str, np.ndarray]:
-    """Each variable's values over a block of kernel rows (contiguous copies)."""
+    """Each variable's values over a block of kernel rows (contiguous copies; a station
+    variable as rows × stations)."""
+    from ..models.rigid_5dof import layout as LB
     from ..models.rigid_5dof.rhs import ab_offset
 
     src = {"state": ys, "obs": obs, "mode": modes, "peak": peaks}
@@ -108,17 +134,18 @@ def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarra
     ab: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     for c in cols:
         if c.source in src:
-            out[c.name] = np.ascontiguousarray(src[c.source][:, c.index], dtype=c.dtype)
+            block = src[c.source]
+            out[c.name] = (np.ascontiguousarray(block[:, list(c.index)], dtype=c.dtype)
+                           if c.station else np.ascontiguousarray(block[:, c.index[0]],
+                                                                  dtype=c.dtype))
             continue
-        if c.index not in ab:
-            from ..models.rigid_5dof import layout as LB
-
-            r = cfg.rotor
-            h = (r.bearing_distance_m if c.index == 0
-                 else -(r.lower_bearing_distance_m or r.bearing_distance_m))
-            ab[c.index] = ab_offset(ys[:, LB.B_X0], ys[:, LB.B_Y0], ys[:, LB.B_PX],
-                                    ys[:, LB.B_PY], h)
-        out[c.name] = np.ascontiguousarray(ab[c.index][0 if c.source == "ab_x" else 1])
+        for k in c.index:
+            if k not in ab:
+                h = stations(cfg)[k].height_m
+                ab[k] = ab_offset(ys[:, LB.B_X0], ys[:, LB.B_Y0], ys[:, LB.B_PX],
+                                  ys[:, LB.B_PY], h)
+        axis = 0 if c.source == "ab_x" else 1
+        out[c.name] = np.ascontiguousarray(np.stack([ab[k][axis] for k in c.index], axis=1))
     return out
 
 
@@ -158,6 +185,11 @@ class Digests:
 
     def update(self, name: str, values: np.ndarray) -> None:
         a = np.ascontiguousarray(values)
+        if a.dtype.kind in "OUS":
+            # Text (the station names): its characters, whichever way numpy holds them (an
+            # in-memory array of fixed width, or the objects a file's strings are read as).
+            a = np.frombuffer("\0".join(map(str, a.ravel())).encode(), dtype="u1")
+            a = a.reshape(-1) if a.size else np.zeros(0, dtype="u1")
         if name not in self._h:
             self._h[name] = hashlib.sha256()
             self._meta[name] = (a.dtype.str, 0)
@@ -179,6 +211,7 @@ class MemorySink:
     def __init__(self, cfg: Config, dt_out: float) -> None:
         self.cfg = cfg
         self.cols = columns(cfg)
+        self.names = station_names(cfg)
         self.dt_out = dt_out
         self.n = 0
         self._parts: dict[str, list[np.ndarray]] = {c.name: [] for c in self.cols}
@@ -203,19 +236,26 @@ class MemorySink:
         return np.concatenate(out) if out else np.zeros(0)
 
     def finish(self) -> xr.Dataset:
-        def joined(parts, dtype):
+        n_st = len(self.names)
+
+        def joined(parts, dtype, station=False):
             if len(parts) == 1:
                 return parts[0]
-            return np.concatenate(parts) if parts else np.zeros(0, dtype=dtype)
+            if parts:
+                return np.concatenate(parts)
+            return np.zeros((0, n_st) if station else 0, dtype=dtype)
 
-        data: dict[str, Any] = {c.name: ("time", joined(self._parts.pop(c.name), c.dtype), c.attrs)
-                                for c in self.cols}
+        data: dict[str, Any] = {
+            c.name: (c.dims, joined(self._parts.pop(c.name), c.dtype, c.station), c.attrs)
+            for c in self.cols}
         if self.cfg.solver.contact_log:
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
                 data[name] = ("contact", joined(self._log[name], "i1" if j == S.LG_CH else "f8"),
                               log_attrs(j, unit, long))
         t = np.arange(self.n) * self.dt_out
-        return xr.Dataset(data, coords={"time": ("time", t, TIME_ATTRS)},
+        return xr.Dataset(data, coords={"time": ("time", t, TIME_ATTRS),
+                                        "station": ("station", np.array(self.names),
+                                                    STATION_ATTRS)},
                           attrs=dataset_attrs(self.cfg))
 
 
@@ -233,6 +273,7 @@ class FileSink:
 
         self.cfg = cfg
         self.cols = columns(cfg)
+        self.names = station_names(cfg)
         self.dt_out = dt_out
         self.path = Path(path)
         self.n = 0
@@ -254,8 +295,17 @@ class FileSink:
         comp = COMPRESSION if compress else {}
         v = f.create_variable("time", ("time",), "f8", chunks=(rows,), **comp)
         v.attrs.update(TIME_ATTRS)
+        import h5py
+
+        n_st = len(self.names)
+        f.dimensions["station"] = n_st
+        v = f.create_variable("station", ("station",), dtype=h5py.string_dtype())
+        v[:] = np.array(self.names, dtype=object)
+        v.attrs.update(STATION_ATTRS)
+        self.digests.update("station", np.array(self.names))
         for c in self.cols:
-            f.create_variable(c.name, ("time",), c.dtype, chunks=(rows,),
+            f.create_variable(c.name, c.dims, c.dtype,
+                              chunks=(rows, n_st) if c.station else (rows,),
                               **comp).attrs.update(c.attrs)
         if cfg.solver.contact_log:
             f.dimensions["contact"] = None
@@ -300,8 +350,9 @@ class FileSink:
             import h5py
 
             with h5py.File(self.path, "a") as h:
-                for name in ("time", *(c.name for c in self.cols)):
-                    h[name].resize((self.n,))
+                h["time"].resize((self.n,))
+                for c in self.cols:
+                    h[c.name].resize((self.n, len(self.names)) if c.station else (self.n,))
         return self.path
 
     def abort(self) -> None:
@@ -330,33 +381,78 @@ def n_samples(ds: xr.Dataset) -> int:
     return int(ds.sizes.get("time", 0))
 
 
-def read(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None) -> np.ndarray:
-    """The samples i0 … i1 − 1 of one variable, as numpy (only those are read from a file)."""
+def n_stations(ds: xr.Dataset) -> int:
+    """The stations of a run's dataset (its ``station`` dimension)."""
+    return int(ds.sizes.get("station", 1))
+
+
+def read(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None,
+         station: int | None = 0) -> np.ndarray:
+    """The samples i0 … i1 − 1 of one variable, as numpy (only those are read from a file); of
+    a station variable, those of station ``station`` (an index: 0 is the first station; None:
+    every station's, a column each)."""
     n = n_samples(ds)
     i1 = n if i1 is None else min(i1, n)
     i0 = max(min(i0, i1), 0)
     if name == "time" and "time" in ds.indexes:  # held in memory by xarray anyway
         return np.asarray(ds.indexes["time"][i0:i1])
-    return np.asarray(ds.variables[name][i0:i1].values)
+    var = ds.variables[name]
+    if "station" in var.dims and station is not None:
+        return np.asarray(var[i0:i1, station].values)
+    return np.asarray(var[i0:i1].values)
 
 
 def blocks(ds: xr.Dataset, names, *, i0: int = 0, i1: int | None = None,
-           rows: int | None = None):
+           rows: int | None = None, station: int | None = 0):
     """Blocks of samples in time order: ``(a, b, values)``, ``values[name]`` the samples
-    a … b − 1 of each variable named (``BLOCK_ROWS`` at a time unless ``rows``)."""
+    a … b − 1 of each variable named (``BLOCK_ROWS`` at a time unless ``rows``; a station
+    variable's of station ``station``)."""
     n = n_samples(ds)
     i1 = n if i1 is None else min(i1, n)
     rows = BLOCK_ROWS if rows is None else rows
     for a in range(max(i0, 0), i1, rows):
         b = min(a + rows, i1)
-        yield a, b, {name: read(ds, name, a, b) for name in names}
+        yield a, b, {name: read(ds, name, a, b, station) for name in names}
 
 
 def column_max(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None,
-               initial: float = 0.0) -> float:
-    """max over samples i0 … i1 − 1 of one variable, block by block."""
+               initial: float = 0.0, station: int = 0) -> float:
+    """max over samples i0 … i1 − 1 of one variable (of one station), block by block."""
     m = initial
-    for _, _, v in blocks(ds, [name], i0=i0, i1=i1):
+    for _, _, v in blocks(ds, [name], i0=i0, i1=i1, station=station):
         m = float(np.max([m, v[name].max(initial=initial)]))  # a NaN sample stays NaN
     return m
 
+
+
+def _lazy(var: xr.Variable) -> xr.Variable:
+    """The variable as a dask array in blocks (read when asked for), or read whole where dask
+    is not installed (the files before the station dimension are short runs)."""
+    try:
+        return var.chunk({"time": BLOCK_ROWS})
+    except ImportError:
+        return var.load()
+
+
+def with_station_dimension(ds: xr.Dataset, cfg: Config) -> xr.Dataset:
+    """A run's dataset in today's layout: a run file written before the ``station`` dimension
+    (the first station's variables under their names, model B's lower AB's as ``*_lower``
+    copies) gets each station variable as (time, station), lazily (dask), as ``simulate`` makes
+    it. A dataset that has the dimension is returned as it is."""
+    if "station" in ds.dims:
+        return ds
+    names = station_names(cfg)
+    new: dict[str, xr.DataArray] = {}
+    gone: list[str] = []
+    for base in sorted(STATION_VARIABLES):
+        slots = [L.station_slot(base, k) for k in range(len(names))]
+        if not all(slot in ds.variables for slot in slots):
+            continue
+        parts = [_lazy(ds[slot].variable) for slot in slots]
+        var = xr.Variable.concat(parts, dim="station").transpose("time", "station")
+        attrs = dict(ds[base].attrs)
+        attrs["long_name"] = _station_long_name(str(attrs.get("long_name", base)))
+        new[base] = xr.DataArray(var, dims=("time", "station"), attrs=attrs)
+        gone += slots[1:]
+    out = ds.drop_vars(gone).assign(new)
+    return out.assign_coords(station=("station", np.array(names), STATION_ATTRS))

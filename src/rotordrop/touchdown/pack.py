@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..config import Config, lower_bearing_values
+from ..config import Config, stations
 from ..models import get_packer
 from ..models.common import layout as L
 from ..solver import layout as S
@@ -52,11 +52,11 @@ def initial_contact_problems(cfg: Config) -> list[tuple[str, object, str]]:
     flags = dict(zip([name for name, _, _ in mode_fields(cfg)], mode, strict=True))
     hint = "; set initial_state.allow_initial_contact = true to start in contact on purpose"
     out: list[tuple[str, object, str]] = []
-    where = {"radial_contact": "the AB", "radial_contact_lower": "the lower AB"}
-    for flag, name in where.items():
-        if flags.get(flag) == 1:
-            c = (cfg.geometry.radial_clearance_m if flag == "radial_contact"
-                 else lower_bearing_values(cfg)["clearance_m"])
+    sts = stations(cfg)
+    for st in sts:
+        if flags.get(L.station_slot("radial_contact", st.index)) == 1:
+            name = "the AB" if len(sts) == 1 else f"the {st.name} AB"
+            c = st.clearance_m
             value = {"x_m": s.x_m, "y_m": s.y_m}
             if cfg.model == "B":
                 value |= {"tilt_x_rad": s.tilt_x_rad, "tilt_y_rad": s.tilt_y_rad}

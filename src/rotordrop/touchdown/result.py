@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..config import Config
+from ..config import Config, Station, stations
 from ..models.common import layout as L
 from .output import column_max
 
@@ -67,14 +67,13 @@ class Result:
         y_end: np.ndarray, wall_time_s: float,
     ) -> Result:
         stats = {name: float(stats_arr[i]) for i, (name, _) in enumerate(L.STAT_FIELDS)}
-        for k in ("first_radial_contact_s", "first_axial_contact_s", "first_radial_contact_lower_s",
-                  "first_out_of_validity_s", "first_out_of_validity_lower_s"):
+        for i in L.FIRST_TIME_STATS:
+            k = L.STAT_FIELDS[i][0]
             if stats[k] < 0.0:
                 stats[k] = float("nan")
-        if not (cfg.model == "B" and cfg.lower_bearing.enabled):
-            stats.pop("n_radial_contacts_lower")
-            stats.pop("first_radial_contact_lower_s")
-            stats.pop("first_out_of_validity_lower_s")
+        for k in range(len(stations(cfg)), L.MAX_STATIONS):  # slots of stations it lacks
+            for name in L.STATION_STATS:
+                stats.pop(L.station_slot(name, k))
         stats["wall_time_s"] = float(wall_time_s)
         stats["t_reached_s"] = float(t_end)
         stats.pop("status")
@@ -150,9 +149,29 @@ def base_summary(res: Result, y_end: np.ndarray) -> dict[str, Any]:
         "n_events": int(s["n_events"]),
         "wall_time_s": s["wall_time_s"],
     }
-    if "first_out_of_validity_lower_s" in s:
-        out["lower_first_out_of_validity_s"] = s["first_out_of_validity_lower_s"]
+    for st in stations(res.config):
+        out.update({f"{st.name}_{k}": v for k, v in station_facts(res, st, y_end).items()})
     return out
+
+
+def station_facts(res: Result, st: Station, y_end: np.ndarray) -> dict[str, Any]:
+    """The solver's facts of one station: its contacts, its largest force and deflection, its
+    first step out of its bearing model's range and its inner ring's final speed."""
+    from .pack import state_index
+
+    ds, s, k = res.dataset, res.stats, st.index
+    fn_max = column_max(ds, "normal_force_peak", station=k)
+    if k == 0:  # the solver's running maximum reads the first station's force
+        fn_max = float(max(s["max_normal_force_N"], fn_max))
+    return {
+        "first_radial_contact_s": s[L.station_slot("first_radial_contact_s", k)],
+        "n_radial_contacts": int(s[L.station_slot("n_radial_contacts", k)]),
+        "max_normal_force_N": fn_max,
+        "max_radial_deflection_m": column_max(ds, "radial_deflection_peak", station=k),
+        "first_out_of_validity_s": s[L.station_slot("first_out_of_validity_s", k)],
+        "final_inner_ring_speed_rad_s": float(
+            y_end[state_index(res.config, L.station_slot("inner_ring_speed", k))]),
+    }
 
 
 def summary_json(summary: dict[str, Any]) -> str:

@@ -204,3 +204,43 @@ CHANNEL_BALL_OBS = (O_QMAX, O_QMAX, O_QMAX_L)
 # The onset counter of each channel: a contact that opens and closes within one step (an event
 # then a repair) leaves the flag as it was, but not the counter, and is logged from it.
 CHANNEL_ONSET_STAT = (ST_NRC, ST_NAC, ST_NRC_L)
+
+# ---- stations ---------------------------------------------------------------------------------
+# What each auxiliary-bearing station has of its own, by name: the run files give these a
+# ``station`` dimension and the metrics are computed per station from them. The kernels keep the
+# first station in the bare slots and model B's second (its lower AB) in the ``*_lower`` slots;
+# ``station_slot`` is the one place that knows it.
+STATION_STATES = ("inner_ring_angle", "inner_ring_speed", "whirl_angle")
+STATION_POINT = ("x", "y")  # the journal's point in the station's plane
+STATION_OBS = ("normal_force", "elastic_normal_force", "tangential_friction", "ring_torque",
+               "ring_drag", "radial_deflection", "sliding_velocity", "eccentricity",
+               "whirl_speed", "max_ball_load", "radial_stiffness", "valid")
+STATION_MODES = ("radial_contact", "cylinder_mode", "ring_mode")
+STATION_PEAKS = tuple(f"{OBS_FIELDS[i][0]}_peak" for i in PEAK_OBS
+                      if OBS_FIELDS[i][0] in STATION_OBS)
+STATION_STATS = ("n_radial_contacts", "first_radial_contact_s", "first_out_of_validity_s")
+MAX_STATIONS = 2
+
+
+def station_slot(name: str, k: int) -> str:
+    """The kernel tables' name of station ``k``'s quantity ``name`` (a state, observable, mode,
+    peak channel or statistic named for the first station)."""
+    if not 0 <= k < MAX_STATIONS:
+        raise ValueError(f"station index {k}: the kernels hold {MAX_STATIONS} stations")
+    if k == 0:
+        return name
+    for suffix in ("_peak", "_s"):
+        if name.endswith(suffix):
+            return f"{name[: -len(suffix)]}_lower{suffix}"
+    return f"{name}_lower"
+
+
+STAT_INDEX = {name: i for i, (name, _) in enumerate(STAT_FIELDS)}
+# The statistics that hold the time something first happened (-1 until it does).
+FIRST_TIME_STATS = tuple(i for name, i in STAT_INDEX.items()
+                         if name.startswith("first_") and name.endswith("_s"))
+
+
+def station_stat(name: str, k: int) -> int:
+    """The statistics table's index of station ``k``'s statistic ``name``."""
+    return STAT_INDEX[station_slot(name, k)]

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ...bearing.layout import ROW_SIZE
-from ...config import lower_bearing_values
+from ...config import stations
 from . import layout as LB
 
 if TYPE_CHECKING:
@@ -23,23 +23,24 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     """Model B's parameter vector: upper AB row block at ``PB_ROW``, the lower one after it."""
     r = cfg.rotor
     ab = cfg.auxiliary_bearing
-    low = lower_bearing_values(cfg)
-    lab = low["bearing"]
+    sts = stations(cfg)
+    low = sts[-1]  # a lower AB switched off repeats the upper's numbers (and is inactive)
+    lab = low.bearing
     p = np.zeros(LB.N_PARAM_BASE_B + 2 * ROW_SIZE)
     p[LB.PB_MASS] = r.mass_kg
     p[LB.PB_JD] = r.transverse_inertia_kg_m2
     p[LB.PB_JP] = r.polar_inertia_kg_m2
     p[LB.PB_H_U] = r.bearing_distance_m
     p[LB.PB_H_L] = -(r.lower_bearing_distance_m or r.bearing_distance_m)
-    p[LB.PB_LOWER_ON] = 1.0 if cfg.lower_bearing.enabled else 0.0
+    p[LB.PB_LOWER_ON] = 1.0 if len(sts) == 2 else 0.0
     p[LB.PB_COM_FIXED] = 1.0 if r.center_of_mass_fixed else 0.0
     p[LB.PB_AXIAL_AT] = 1.0 if cfg.geometry.axial_bearing == "lower" else 0.0
     p[LB.PB_R_J] = 0.5 * r.journal_diameter_m
     p[LB.PB_R_I] = 0.5 * cfg.inner_ring_bore_m
-    p[LB.PB_R_I_L] = 0.5 * r.journal_diameter_m + low["clearance_m"]
+    p[LB.PB_R_I_L] = 0.5 * r.journal_diameter_m + low.clearance_m
     p[LB.PB_R_E] = cfg.face_radius_m
     p[LB.PB_CLEAR] = cfg.geometry.radial_clearance_m
-    p[LB.PB_CLEAR_L] = low["clearance_m"]
+    p[LB.PB_CLEAR_L] = low.clearance_m
     p[LB.PB_GAP_A] = cfg.geometry.axial_gap_m
     p[LB.PB_E_STATIC] = r.static_unbalance_kg_m
     p[LB.PB_COS_STATIC] = np.cos(r.static_unbalance_phase_rad)
@@ -50,10 +51,10 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     p[LB.PB_GRAV] = cfg.gravity_m_s2
     p[LB.PB_MU] = cfg.friction.coefficient
     p[LB.PB_MU_S] = cfg.friction.mu_s
-    p[LB.PB_MU_L] = low["mu"]
-    p[LB.PB_MU_S_L] = low["mu_s"]
+    p[LB.PB_MU_L] = low.mu
+    p[LB.PB_MU_S_L] = low.mu_s
     p[LB.PB_C_D] = cfg.damping.coefficient_s
-    p[LB.PB_C_D_L] = low["c_d"]
+    p[LB.PB_C_D_L] = low.c_d
     p[LB.PB_CTF] = ab.friction_torque_coefficient
     p[LB.PB_CTF_L] = lab.friction_torque_coefficient
     p[LB.PB_J_IR] = ab.ring_inertia_kg_m2

@@ -1,0 +1,91 @@
+"""Run files and the station dimension: files written before it (by rotordrop 8118c9d, kept in
+``data/runfiles``) load in today's layout with the numbers they were written with, and today's
+files carry the dimension through a save and a load."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rotordrop.analysis.invariants import check_invariants
+from rotordrop.analysis.metrics import touchdown_metrics
+from rotordrop.runfile import load_result, save_result
+
+DATA = Path(__file__).parent / "data" / "runfiles"
+OLD = {"A": DATA / "model_a_before_stations.nc", "B": DATA / "model_b_before_stations.nc"}
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return a == b
+
+
+@pytest.mark.parametrize("model", ["A", "B"])
+def test_a_file_from_before_the_stations_loads_in_todays_layout(model):
+    res = load_result(OLD[model])
+    ds = res.dataset
+    raw = xr.open_dataset(OLD[model], engine="h5netcdf")
+    try:
+        names = ["upper"] if model == "A" else ["upper", "lower"]
+        assert list(ds["station"].values) == names
+        assert ds["normal_force"].dims == ("time", "station")
+        assert not [v for v in ds.variables if str(v).endswith("_lower")
+                    or str(v).endswith("_lower_peak")]
+        for k, suffix in enumerate(["", "_lower"][: len(names)]):
+            for var in ("normal_force", "whirl_angle", "radial_contact", "normal_force_peak", "x"):
+                slot = var.replace("_peak", suffix + "_peak") if var.endswith("_peak") else var + suffix
+                np.testing.assert_array_equal(ds[var].isel(station=k).values, raw[slot].values)
+        # The metrics computed on the loaded file are those its own rotordrop wrote.
+        fresh = touchdown_metrics(ds, res.config, res.stats)
+        shared = [k for k in fresh if k in res.summary]
+        assert len(shared) > 40
+        differ = [k for k in shared if not _same(fresh[k], res.summary[k])]
+        assert not differ, {k: (res.summary[k], fresh[k]) for k in differ}
+        if model == "B":
+            assert res.summary["lower_n_radial_contacts"] >= 1
+            assert fresh["lower_whirl_direction"] == res.summary["lower_whirl_direction"]
+        assert check_invariants(ds, res.config, res.summary, res.stats) == []
+    finally:
+        raw.close()
+        res.close()
+
+
+@pytest.mark.parametrize("model", ["A", "B"])
+def test_an_old_file_saved_again_keeps_its_numbers_and_the_dimension(model, tmp_path):
+    res = load_result(OLD[model])
+    out = save_result(res, tmp_path / "again.nc")
+    again = load_result(out)
+    try:
+        assert again.dataset["normal_force"].dims == ("time", "station")
+        for var in ("normal_force", "inner_ring_speed", "spin_speed", "contact_onset_time"):
+            np.testing.assert_array_equal(again.dataset[var].values, res.dataset[var].values)
+        assert again.summary == res.summary or all(
+            _same(again.summary[k], res.summary[k]) for k in res.summary)
+    finally:
+        again.close()
+        res.close()
+
+
+def test_figures_and_report_of_an_old_model_b_file():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rotordrop.analysis.plots import plot_normal_force, plot_orbit
+    from rotordrop.analysis.report import run_report_html
+
+    res = load_result(OLD["B"])
+    try:
+        ax = plot_orbit(res)
+        assert len([ln for ln in ax.get_lines() if "lower" in str(ln.get_label())]) == 2
+        ax = plot_normal_force(res)
+        assert any("lower" in str(ln.get_label()) for ln in ax.get_lines())
+        assert "Lower AB" in run_report_html(res)
+    finally:
+        res.close()
