@@ -13,7 +13,7 @@ from ._version import __version__ as __version__
 
 _EXPORTS = {
     "BallBearing": ".bearing", "BearingPair": ".bearing", "ConfigError": ".casefile",
-    "load_config": ".casefile", "Config": ".config", "implausible_values": ".plausibility",
+    "load_config": ".cases", "Config": ".config", "implausible_values": ".plausibility",
     "load_preset": ".presets", "load_result": ".runfile", "save_result": ".runfile",
     "Result": ".touchdown", "simulate": ".api",
 }
@@ -26,7 +26,8 @@ __all__ = [
 if TYPE_CHECKING:
     from .api import simulate
     from .bearing import BallBearing, BearingPair
-    from .casefile import ConfigError, load_config
+    from .casefile import ConfigError
+    from .cases import load_config
     from .config import Config
     from .plausibility import implausible_values
     from .presets import load_preset

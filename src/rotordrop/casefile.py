@@ -1,4 +1,6 @@
-"""Case files (TOML) and the layering preset → file → ``--set`` → Python overrides.
+"""Case files (TOML): reading and writing them, dotted overrides, and the problems of a case as
+(key, value, allowed). Assembling a case (preset → file → ``--set`` → Python overrides) and the
+checks that need its model are :mod:`rotordrop.cases`.
 
 A case file names the preset it starts from and then sets any field of the parameter models
 by its Python name, in SI or as a string with units. Every problem is reported before any
@@ -14,8 +16,8 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .config import SCHEMA_VERSION, Config, flatten_dotted, set_dotted
-from .units import UnitError, convert_tree, si_unit_of, to_si
+from .config import Config, set_dotted
+from .units import UnitError, si_unit_of, to_si
 
 _MISSING = object()
 
@@ -192,64 +194,6 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> list[tup
     return problems
 
 
-def build_config(
-    case: dict[str, Any] | None = None,
-    *,
-    preset: str | None = None,
-    overrides: dict[str, Any] | None = None,
-) -> Config:
-    """Layer preset → case dict → dotted overrides, convert units, validate once.
-
-    ``preset`` wins over the case's own ``preset`` key; with neither, the case must be complete.
-    """
-    from .presets import available_presets, load_preset
-
-    case = dict(case or {})
-    problems: list[tuple[str, Any, str]] = []
-    file_preset = case.pop("preset", None)
-    name = preset if preset is not None else file_preset
-    if name is not None and not isinstance(name, str):
-        raise ConfigError([("preset", name, "must be the name of a preset: "
-                            + ", ".join(available_presets()))])
-    version = case.get("schema_version", SCHEMA_VERSION)
-    if version != SCHEMA_VERSION:
-        raise ConfigError([("schema_version", version, f"this rotordrop reads schema_version "
-                            f"{SCHEMA_VERSION}")])
-    try:
-        base = load_preset(name).model_dump(mode="python") if name is not None else {}
-    except KeyError:
-        raise ConfigError([("preset", name, "no such preset; available: "
-                            + ", ".join(available_presets()))]) from None
-    try:
-        converted = convert_tree(case)
-    except UnitError as exc:
-        raise ConfigError([(exc.key, exc.value, str(exc).split(": ", 1)[1])]) from None
-    data = _deep_merge(base, converted)
-    problems += apply_overrides(data, overrides or {})
-    if problems:
-        raise ConfigError(problems)
-    for key, value in flatten_dotted(data):
-        if isinstance(value, float) and not math.isfinite(value):
-            problems.append((key, value, "must be a finite number (NaN and infinity are not allowed)"))
-    if problems:
-        raise ConfigError(problems)
-    try:
-        cfg = Config.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(problems_from_validation(exc)) from None
-    from .touchdown.pack import initial_contact_problems, output_plan_problems
-
-    if problems := initial_contact_problems(cfg) + output_plan_problems(cfg):
-        # A refused plan is often a unit slip elsewhere (18000 meant as rpm needs a 29 kHz
-        # output): name the implausible values beside it.
-        from .plausibility import implausible_values
-
-        problems += [(f.key, f.value, f.message().split(" is ", 1)[1])
-                     for f in implausible_values(cfg)]
-        raise ConfigError(problems)
-    return cfg
-
-
 # Sections of a case file that describe a study of the case, read by their own commands
 # (``rotordrop sweep``, ``rotordrop calibrate``); the case itself is the rest.
 STUDY_SECTIONS = ("sweep", "calibrate")
@@ -259,17 +203,6 @@ def split_study_sections(data: dict[str, Any]) -> tuple[dict[str, Any], dict[str
     """(the case, its study sections) of a case file's content."""
     case = {k: v for k, v in data.items() if k not in STUDY_SECTIONS}
     return case, {k: data[k] for k in STUDY_SECTIONS if k in data}
-
-
-def load_config(
-    path: str | Path, *, preset: str | None = None, overrides: dict[str, Any] | None = None
-) -> Config:
-    """The validated configuration of a TOML case file (see ``examples/``); unless the file has
-    a ``name``, the case is named after the file. A ``[sweep]`` or ``[calibrate]`` section
-    (a study of the case) is left to its command."""
-    data, _ = split_study_sections(read_case_file(path))
-    data.setdefault("name", Path(path).stem)
-    return build_config(data, preset=preset, overrides=overrides)
 
 
 def parse_set_option(item: str) -> tuple[str, Any]:

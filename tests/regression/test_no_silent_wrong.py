@@ -11,6 +11,7 @@ import pytest
 import rotordrop as rd
 from rotordrop.analysis.contact_state import contact_state_violations, total_violations
 from rotordrop.casefile import ConfigError
+from rotordrop.cases import build_config
 from rotordrop.sweep.spec import case_id_of
 
 CTF = "auxiliary_bearing.friction_torque_coefficient"
@@ -187,7 +188,7 @@ def test_transition_time_does_not_grow_with_the_run_length(preset):
 
 def test_a_start_inside_the_bearing_is_refused_unless_asked(preset):
     with pytest.raises(ConfigError, match="starts inside the AB"):
-        rd.casefile.build_config(preset.model_dump(), overrides={"initial_state.x_m": 0.3e-3})
+        build_config(preset.model_dump(), overrides={"initial_state.x_m": 0.3e-3})
     with pytest.raises(ConfigError, match="radial clearance"):
         rd.simulate(preset.with_overrides({"initial_state.x_m": 0.3e-3}))
     with pytest.raises(ConfigError, match=r"initial_state\.z_m"):

@@ -19,18 +19,14 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("solver",),
     ("config", "casefile", "plausibility", "presets", "schema"),
     ("models",),
-    ("touchdown", "runfile"),
+    ("touchdown", "runfile", "cases"),
     ("analysis",),
     ("api",),
     ("sweep", "calibrate", "validation"),
     ("cli", "demo", "__init__", "__main__"),
 )
 # Imports that still run upwards, each with what removes it. Nothing may be added here.
-KNOWN_UPWARD = {
-    # The case checks at load time (a start inside the AB, an output plan the run cannot hold)
-    # need the model's packer; they move with the configuration split of schema 2.
-    ("casefile", "touchdown.pack"),
-}
+KNOWN_UPWARD: set[tuple[str, str]] = set()
 
 
 def _layer(module: str) -> int:

@@ -6,7 +6,8 @@ import tomllib
 import pytest
 
 import rotordrop as rd
-from rotordrop.casefile import ConfigError, build_config, config_to_toml, parse_set_option
+from rotordrop.casefile import ConfigError, config_to_toml, parse_set_option
+from rotordrop.cases import build_config
 from rotordrop.schema import case_json_schema
 from rotordrop.units import UnitError, si_unit_of, to_si
 

@@ -147,7 +147,8 @@ def test_model_b_with_the_centre_held_reproduces_model_a(preset):
 
 
 def test_model_b_config_errors(preset):
-    from rotordrop.casefile import ConfigError, build_config
+    from rotordrop.casefile import ConfigError
+    from rotordrop.cases import build_config
 
     base = preset.model_dump()
     with pytest.raises(ConfigError, match="needs model = 'B'"):

@@ -58,7 +58,7 @@ def test_validate_warns_and_strict_refuses(tmp_path):
 
 def test_a_refused_plan_names_the_slip_behind_it():
     with pytest.raises(rd.ConfigError, match="did you mean 18000 rpm"):
-        from rotordrop.casefile import build_config
+        from rotordrop.cases import build_config
 
         build_config({"initial_state": {"spin_speed_rad_s": 18000}}, preset="sun2021")
 

@@ -16,7 +16,8 @@ def _assembly_from_file(path: Path):
     """The auxiliary bearing of a case file (with ``preset``, or complete), or of a bare
     ``[row]``-style table: an ``AuxiliaryBearingConfig``, so that the calculator reports the
     same ratings as ``simulate`` uses (a catalogue C / C0 given for the assembly included)."""
-    from ..casefile import load_config, read_case_file
+    from ..casefile import read_case_file
+    from ..cases import load_config
     from ..config import AuxiliaryBearingConfig
     from ..units import convert_tree
 

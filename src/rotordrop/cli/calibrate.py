@@ -22,7 +22,8 @@ def calibrate(
     """Coarse sweep of the bounded box, then a local search; the result as a rerunnable case."""
     from ..calibrate import calibrate as run
     from ..calibrate import check_targets, read_spec, write_calibrated_case
-    from ..casefile import ConfigError, build_config, read_case_file
+    from ..casefile import ConfigError, read_case_file
+    from ..cases import build_config
 
     try:
         data = read_case_file(spec)

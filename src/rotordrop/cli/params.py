@@ -45,13 +45,8 @@ def show(
 ) -> None:
     """Every value of a preset or a case with its unit and origin: the preset's provenance, the
     case file, a --set override, or the default."""
-    from ..casefile import (
-        ConfigError,
-        build_config,
-        parse_set_option,
-        read_case_file,
-        split_study_sections,
-    )
+    from ..casefile import ConfigError, parse_set_option, read_case_file, split_study_sections
+    from ..cases import build_config
     from ..config import flatten_dotted
     from ..presets import available_presets, case_provenance
     from ..units import convert_tree
@@ -94,14 +89,8 @@ def validate(
     ] = False,
 ) -> None:
     """Check a case file (units, ranges, unknown keys, plausibility) without computing anything."""
-    from ..casefile import (
-        ConfigError,
-        build_config,
-        config_to_toml,
-        parse_set_option,
-        read_case_file,
-        split_study_sections,
-    )
+    from ..casefile import ConfigError, config_to_toml, parse_set_option, read_case_file, split_study_sections
+    from ..cases import build_config
 
     study_text = ""
     try:

@@ -44,7 +44,8 @@ def validity_warnings(summary: dict[str, Any], cfg: Config) -> list[str]:
 def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
                  t_end: float | str | None):
     """The validated case from the CLI layering preset → file → --set → --t-end."""
-    from ..casefile import build_config, parse_set_option, read_case_file, split_study_sections
+    from ..casefile import parse_set_option, read_case_file, split_study_sections
+    from ..cases import build_config
 
     # The --set items first: "--set key 35" leaves 35 as the case argument, and the error
     # should be about the missing "=", not about a case file named 35.

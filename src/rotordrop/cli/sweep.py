@@ -40,7 +40,8 @@ def sweep(
     """Run a study: every case recorded as it finishes, summary.parquet at the end."""
     from pydantic import ValidationError
 
-    from ..casefile import ConfigError, build_config, parse_set_option, read_case_file
+    from ..casefile import ConfigError, parse_set_option, read_case_file
+    from ..cases import build_config
     from ..sweep import SweepSpec
     from ..sweep import sweep as run_sweep
 

@@ -133,18 +133,31 @@ def wiring(*, reads, peak_obs, contact_events, channels, validity) -> Wiring:
 # compiled function: no wrapper in between, which would cost a call with seven array
 # arguments (~60 ns) on every right-hand-side evaluation.
 _BOUND: dict[tuple[str, ModelType], object] = {}
+# Bound functions that take the model as their first argument (see ``takes_model``).
+_TAKES_MODEL: set[object] = set()
+
+
+def takes_model(f):
+    """Mark a compiled function as one that takes the model as its first argument, so that a
+    function shared by several models (``models.common.hybrid``) can call the contract's names
+    of whichever model it runs for; the contract passes the model on to it."""
+    _TAKES_MODEL.add(f)
+    return f
 
 
 def _forward(name: str, typingctx, model, argtys: tuple):
+    """Typing and code of ``name(model, *args)``: a direct call of the function bound to
+    ``name`` for ``model`` (given the model too if it takes it)."""
     f = _BOUND.get((name, model))
     if f is None:
         raise TypeError(f"{name}() has no function for {model}: bind the model first")
+    with_model = f in _TAKES_MODEL
     fnty = typingctx.resolve_value_type(f)
-    sig_f = fnty.get_call_type(typingctx, argtys, {})
+    sig_f = fnty.get_call_type(typingctx, (model, *argtys) if with_model else argtys, {})
     sig = signature(sig_f.return_type, model, *argtys)
 
     def codegen(context, builder, sig_, args):
-        return context.get_function(fnty, sig_f)(builder, args[1:])
+        return context.get_function(fnty, sig_f)(builder, args if with_model else args[1:])
 
     return sig, codegen
 
@@ -225,10 +238,13 @@ def code_digest(functions: dict, wiring: Wiring, depends_on: tuple = ()) -> str:
     return h.hexdigest()[:16]
 
 
-def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), **functions) -> None:
+def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), hooks: dict | None = None,
+         **functions) -> None:
     """Make the contract's names mean ``functions`` (compiled, the contract's arguments less
-    ``model``) for the model ``tag`` in compiled code, and ``wiring_of(model)`` its wiring.
-    Every name of ``CONTRACT`` is needed.
+    ``model``, unless marked with :func:`takes_model`) for the model ``tag`` in compiled code,
+    and ``wiring_of(model)`` its wiring. Every name of ``CONTRACT`` is needed; ``hooks`` binds
+    further names the same way, for code a family of models shares (whose intrinsics call
+    :func:`_forward` with the hook's name: ``models.common.hybrid``).
 
     The wiring's arrays become constants of the compiled integrator (Numba freezes the arrays a
     compiled function closes over), so its loops over channels have fixed trip counts. The
@@ -242,6 +258,10 @@ def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), **functions) 
         raise TypeError(f"bind({tag.name!r}): missing {sorted(missing)}, unknown {sorted(extra)}")
     if tag.wiring is not None:
         raise TypeError(f"bind({tag.name!r}): the model is bound already")
+    clash = set(hooks or {}) & set(CONTRACT)
+    if clash:
+        raise TypeError(f"bind({tag.name!r}): hooks {sorted(clash)} are contract names")
+    functions = {**functions, **(hooks or {})}
     digest = code_digest(functions, wiring, depends_on)
     known = _NAMES.get(tag.name)
     if known is not None and known[0] != digest:
@@ -250,14 +270,14 @@ def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), **functions) 
     tag.wiring = wiring
     if known is not None:
         tag.numba_type = known[1]
-        for name in CONTRACT:
-            _BOUND[(name, known[1])] = functions[name]
+        for name, f in functions.items():
+            _BOUND[(name, known[1])] = f
         return
     T = ModelType(tag.name, digest)
     tag.numba_type = T
     _NAMES[tag.name] = (digest, T)
-    for name in CONTRACT:
-        _BOUND[(name, T)] = functions[name]
+    for name, f in functions.items():
+        _BOUND[(name, T)] = f
     w_arrays = tuple(np.ascontiguousarray(a, dtype=np.int64) for a in wiring)
     (w_reads, w_peak, w_contact, w_slot, w_force, w_secondary, w_onset, w_valid,
      w_valid_stat) = w_arrays

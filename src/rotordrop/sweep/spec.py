@@ -219,7 +219,8 @@ def expand(base: Config, spec: SweepSpec) -> list[Case]:
 
 def _case_config(base: Config, over: dict[str, Any], index: int) -> Config:
     """The validated config of one case; problems name the key and the case."""
-    from ..casefile import ConfigError, build_config
+    from ..casefile import ConfigError
+    from ..cases import build_config
 
     try:
         return build_config(base.model_dump(mode="python"), overrides=over)

@@ -4,15 +4,9 @@ from __future__ import annotations
 
 from ...solver.contract import ModelTag, bind, wiring
 from .. import ModelSpec
+from ..common import hybrid
 from ..common import layout as L
-from .events import (
-    apply_event,
-    contact_event_rates,
-    contact_event_scales,
-    event_values,
-    settle_modes,
-    turn_slip,
-)
+from .events import HOOKS, contact_event_rates, contact_event_scales, event_values
 from .rhs import evaluate
 
 WIRING = wiring(
@@ -26,8 +20,8 @@ WIRING = wiring(
 )
 TAG = ModelTag("rigid_3dof")
 bind(TAG, WIRING, rhs=evaluate, events=event_values, event_rates=contact_event_rates,
-     event_scales=contact_event_scales, apply_event=apply_event, turn_slip=turn_slip,
-     settle=settle_modes)
+     event_scales=contact_event_scales, apply_event=hybrid.apply_event,
+     turn_slip=hybrid.turn_slip, settle=hybrid.settle_modes, hooks=HOOKS)
 
 MODEL = ModelSpec(
     name="rigid_3dof",

@@ -1,7 +1,8 @@
 """Event functions and mode transitions of the hybrid touchdown model (model.md §8.2-8.3).
 
-These are model A's (model B's are in :mod:`.events_b`); the generic integrator reaches them
-through the model's binding (:mod:`rotordrop.models.rigid_3dof`).
+These are model A's (model B's are in ``rigid_5dof``); the generic integrator reaches them
+through the model's binding. What happens at an event (which mode changes how) is the shared
+mode logic of :mod:`..common.hybrid`, which reads this model's interfaces from ``interface``.
 
 Every event function is written so that the event happens when it goes from > 0 to ≤ 0:
 
@@ -19,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..common.hybrid import contact_table
 from ..common.layout import (
     EV_AX,
     EV_AXIAL,
@@ -64,8 +66,6 @@ from ..common.layout import (
     ST_T_RC,
 )
 from ..common.physics import polar_kinematics
-from ..common.stick import ZERO_SLIP
-from .rhs import evaluate
 
 
 @njit(cache=True, error_model="numpy")
@@ -89,172 +89,38 @@ def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, 
         g[k] = 1.0  # the lower-bearing events of model B never fire here
 
 
-@njit(cache=True, error_model="numpy")
-def _sign(v: float) -> int:
-    return 1 if v > 0.0 else (-1 if v < 0.0 else 0)
+# ---- the friction interfaces and contacts, for the shared mode logic (common.hybrid) -----------
+N_IFACE = 4
+IF_CYL, IF_FACE, IF_RING, IF_AX = range(N_IFACE)
 
 
 @njit(cache=True, error_model="numpy")
-def _try_stick(
-    k: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-    o: np.ndarray, work: np.ndarray, velocity: float,
-) -> None:
-    """Enter stick on interface ``k`` if its stick force is within the bound, else slip."""
-    mode[k] = 0
-    evaluate(t, y, mode, p, dy, o, work)
-    if k == MD_CYL:
-        margin, force = o[O_G_CYL], o[O_FF]
-    elif k == MD_FACE:
-        margin, force = o[O_G_FACE], o[O_TE]
-    elif k == MD_RING:
-        margin, force = o[O_G_RING], o[O_TR]
-    else:
-        margin, force = o[O_G_AX], o[O_FZR]
-    if margin > 0.0:
-        return
-    # The bound cannot hold it: slip in the direction the stick force could not prevent.
-    s = -_sign(force)
-    if s == 0:
-        s = _sign(velocity) if velocity != 0.0 else 1
-    mode[k] = s
+def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
+    """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``."""
+    if i == IF_CYL:
+        return MD_CYL, o[O_G_CYL], o[O_FF], o[O_DV], mode[MD_RC] == 1 and o[O_FN] > 0.0
+    if i == IF_FACE:
+        return MD_FACE, o[O_G_FACE], o[O_TE], o[O_VE], mode[MD_AC] == 1 and o[O_FZ] > 0.0
+    if i == IF_RING:
+        return MD_RING, o[O_G_RING], o[O_TR], y[S_BD], True
+    # Settled whenever the AB touches; its margin is positive while it carries no friction.
+    return MD_AX, o[O_G_AX], o[O_FZR], y[S_VZ], mode[MD_RC] == 1
+
+
+# Per event: the interface of a stick/slip event; what a contact event switches.
+_EVENT_INTERFACE = np.full(N_EVENT, IF_CYL, dtype=np.int64)
+_EVENT_INTERFACE[[EV_FACE, EV_RING, EV_AX]] = IF_FACE, IF_RING, IF_AX
+_CONTACTS = contact_table(N_EVENT, {EV_RADIAL: (MD_RC, IF_CYL, ST_NRC, ST_T_RC, False),
+                                    EV_AXIAL: (MD_AC, IF_FACE, ST_NAC, ST_T_AC, True)})
 
 
 @njit(cache=True, error_model="numpy")
-def _interface(ev: int, y: np.ndarray, o: np.ndarray) -> tuple[int, float]:
-    """(mode slot, slip velocity) of the friction interface of event ``ev``."""
-    if ev == EV_FACE:
-        return MD_FACE, o[O_VE]
-    if ev == EV_RING:
-        return MD_RING, y[S_BD]
-    if ev == EV_AX:
-        return MD_AX, y[S_VZ]
-    return MD_CYL, o[O_DV]
+def tables():
+    """(interfaces, the axial one, event → interface, event → contact): common.hybrid's."""
+    return N_IFACE, IF_AX, _EVENT_INTERFACE, _CONTACTS
 
 
-@njit(cache=True, error_model="numpy")
-def turn_slip(
-    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-    o: np.ndarray, work: np.ndarray, stick_velocity: float,
-) -> bool:
-    """If the interface of event ``ev`` slips faster than ``stick_velocity`` against its mode's
-    direction, turn the mode to the actual direction (and settle the others); False otherwise.
-
-    A slip direction chosen at a release can turn out wrong once coupled interfaces change;
-    sticking it there (the ordinary event) would hold a slip of centimetres per second."""
-    evaluate(t, y, mode, p, dy, o, work)
-    k, vel = _interface(ev, y, o)
-    if mode[k] == 0 or mode[k] * vel >= 0.0 or abs(vel) <= stick_velocity:
-        return False
-    mode[k] = _sign(vel)
-    settle_modes(t, y, mode, p, dy, o, work)
-    return True
-
-
-@njit(cache=True, error_model="numpy")
-def apply_event(
-    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-    o: np.ndarray, work: np.ndarray, stick_velocity: float, stats: np.ndarray,
-) -> None:
-    """Change the mode for event ``ev`` located at (t, y), counting contact onsets in ``stats``."""
-    evaluate(t, y, mode, p, dy, o, work)
-    if ev == EV_RADIAL:
-        if mode[MD_RC] == 1:
-            mode[MD_RC] = 0
-        else:
-            mode[MD_RC] = 1
-            stats[ST_NRC] += 1.0
-            if stats[ST_T_RC] < 0.0:
-                stats[ST_T_RC] = t
-            dv = o[O_DV]
-            if abs(dv) < stick_velocity:
-                _try_stick(MD_CYL, t, y, mode, p, dy, o, work, dv)
-            else:
-                mode[MD_CYL] = _sign(dv)
-            vz = y[S_VZ]
-            mode[MD_AX] = _sign(vz) if vz != 0.0 else 1
-    elif ev == EV_AXIAL:
-        if mode[MD_AC] == 1:
-            mode[MD_AC] = 0
-            # The axial cylinder friction takes over from the face: slip the way z moves.
-            vz = y[S_VZ]
-            if abs(vz) < stick_velocity and mode[MD_RC] == 1:
-                _try_stick(MD_AX, t, y, mode, p, dy, o, work, vz)
-            else:
-                mode[MD_AX] = _sign(vz) if vz != 0.0 else 1
-        else:
-            mode[MD_AC] = 1
-            stats[ST_NAC] += 1.0
-            if stats[ST_T_AC] < 0.0:
-                stats[ST_T_AC] = t
-            ve = o[O_VE]
-            if abs(ve) < stick_velocity:
-                _try_stick(MD_FACE, t, y, mode, p, dy, o, work, ve)
-            else:
-                mode[MD_FACE] = _sign(ve)
-    else:
-        k, vel = _interface(ev, y, o)
-        if mode[k] != 0:
-            # Slip velocity reached zero: stick, or reverse if the bound cannot hold.
-            _try_stick(k, t, y, mode, p, dy, o, work, -mode[k] * 1.0)
-        else:
-            # Stick bound exceeded: slip in the direction of the excess force.
-            _try_stick(k, t, y, mode, p, dy, o, work, vel)
-    settle_modes(t, y, mode, p, dy, o, work)
-
-
-@njit(cache=True, error_model="numpy")
-def settle_modes(
-    t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
-    work: np.ndarray,
-) -> None:
-    """Make the modes consistent at (t, y) after a switch.
-
-    Releases every stuck interface whose bound is already violated (a coupled stick change can
-    do that), and turns a slipping interface whose slip velocity clearly opposes its assumed
-    direction (an interface that just became active again) to the actual direction.
-    """
-    settled_other = False
-    for _ in range(8):
-        evaluate(t, y, mode, p, dy, o, work)
-        changed = False
-        vel = ((MD_CYL, o[O_DV], 1e-9), (MD_FACE, o[O_VE], 1e-9), (MD_RING, y[S_BD], 1e-9),
-               (MD_AX, y[S_VZ], 1e-9))
-        for k, v, small in vel:
-            if mode[k] != 0 and mode[k] * v < -small:
-                mode[k] = _sign(v)
-                changed = True
-        if changed:
-            settled_other = True
-            continue
-        checks = ((MD_CYL, O_G_CYL, O_FF, mode[MD_RC] == 1 and o[O_FN] > 0.0),
-                  (MD_FACE, O_G_FACE, O_TE, mode[MD_AC] == 1 and o[O_FZ] > 0.0),
-                  (MD_RING, O_G_RING, O_TR, True),
-                  (MD_AX, O_G_AX, O_FZR, mode[MD_RC] == 1))
-        for k, gi, fi, active in checks:
-            if active and mode[k] == 0 and o[gi] < 0.0:
-                s = -_sign(o[fi])
-                mode[k] = s if s != 0 else 1
-                changed = True
-                break
-        if changed:
-            settled_other = True
-            continue
-        # An interface slipping at (nearly) zero speed has only the forces to say which way it
-        # goes; once a coupled interface has changed in this settling, ask it again (stick if
-        # its bound holds). Without such a change its direction stands (no chatter).
-        if not settled_other:
-            return
-        for i in range(4):  # checks and vel list the interfaces in the same order
-            k, _, _, active = checks[i]
-            v = vel[i][1]
-            if active and mode[k] != 0 and abs(v) < ZERO_SLIP:
-                before = mode[k]
-                _try_stick(k, t, y, mode, p, dy, o, work, v)
-                if mode[k] != before:
-                    changed = True
-                    break
-        if not changed:
-            return
+HOOKS = {"interface": interface, "tables": tables}
 
 
 @njit(cache=True, error_model="numpy")

@@ -4,16 +4,10 @@ from __future__ import annotations
 
 from ...solver.contract import ModelTag, bind, wiring
 from .. import ModelSpec
+from ..common import hybrid
 from ..common import layout as L
 from . import layout as LB
-from .events import (
-    apply_event_b,
-    contact_event_rates_b,
-    contact_event_scales_b,
-    event_values_b,
-    settle_modes_b,
-    turn_slip_b,
-)
+from .events import HOOKS, contact_event_rates_b, contact_event_scales_b, event_values_b
 from .rhs import evaluate_b
 
 WIRING = wiring(
@@ -27,8 +21,8 @@ WIRING = wiring(
 )
 TAG = ModelTag("rigid_5dof")
 bind(TAG, WIRING, rhs=evaluate_b, events=event_values_b, event_rates=contact_event_rates_b,
-     event_scales=contact_event_scales_b, apply_event=apply_event_b, turn_slip=turn_slip_b,
-     settle=settle_modes_b)
+     event_scales=contact_event_scales_b, apply_event=hybrid.apply_event,
+     turn_slip=hybrid.turn_slip, settle=hybrid.settle_modes, hooks=HOOKS)
 
 MODEL = ModelSpec(
     name="rigid_5dof",

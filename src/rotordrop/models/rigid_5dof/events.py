@@ -1,9 +1,10 @@
-"""Model B: event functions and mode transitions, per AB (the rules of model A's events.py).
+"""Model B: event functions, and its friction interfaces and contacts for the shared mode
+logic (:mod:`..common.hybrid`), per AB.
 
 Events go from > 0 to ≤ 0: contact on/off by ±(r_k − c_k) and ±δ_a; a slipping interface by
 its direction times its slip velocity; a stuck one by its stick margin. Each interface is
-described once in ``_iface`` (mode slot, margin, stick force, slip velocity, whether it is
-active), so the two ABs share every rule.
+described once in ``interface`` (mode slot, margin, stick force, slip velocity, whether it is
+active), so the two ABs share every rule, with model A's.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..common.hybrid import contact_table
 from ..common.layout import (
     EV_AX,
     EV_AXIAL,
@@ -21,6 +23,7 @@ from ..common.layout import (
     EV_RADIAL_L,
     EV_RING,
     EV_RING_L,
+    N_EVENT,
     O_DV,
     O_DV_L,
     O_FF,
@@ -49,7 +52,6 @@ from ..common.layout import (
     ST_T_RC_L,
 )
 from ..common.physics import polar_kinematics
-from ..common.stick import ZERO_SLIP
 from .layout import (
     B_BD,
     B_BD_L,
@@ -72,15 +74,16 @@ from .layout import (
     PB_H_U,
     PB_LOWER_ON,
 )
-from .rhs import ab_point, evaluate_b
+from .rhs import ab_point
 
 N_IFACE = 6
 IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L, IF_AX = range(N_IFACE)
 
 
 @njit(cache=True, error_model="numpy")
-def _iface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
-    """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``."""
+def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
+    """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``
+    (common.hybrid's hook)."""
     lower_on = p[PB_LOWER_ON] == 1.0
     if i == IF_CYL:
         return MB_CYL, o[O_G_CYL], o[O_FF], o[O_DV], mode[MB_RC] == 1 and o[O_FN] > 0.0
@@ -98,19 +101,22 @@ def _iface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
             any_rc and (p[PB_AXIAL_LITERAL] == 1.0 or mode[MB_AC] == 0))
 
 
+# Per event: the interface of a stick/slip event; what a contact event switches.
+_EVENT_INTERFACE = np.full(N_EVENT, IF_AX, dtype=np.int64)
+_EVENT_INTERFACE[[EV_CYL, EV_CYL_L, EV_FACE, EV_RING, EV_RING_L]] = (
+    IF_CYL, IF_CYL_L, IF_FACE, IF_RING, IF_RING_L)
+_CONTACTS = contact_table(N_EVENT, {EV_RADIAL: (MB_RC, IF_CYL, ST_NRC, ST_T_RC, False),
+                                    EV_RADIAL_L: (MB_RC_L, IF_CYL_L, ST_NRC_L, ST_T_RC_L, False),
+                                    EV_AXIAL: (MB_AC, IF_FACE, ST_NAC, ST_T_AC, True)})
+
+
 @njit(cache=True, error_model="numpy")
-def _iface_of_event(ev: int) -> int:
-    if ev == EV_CYL:
-        return IF_CYL
-    if ev == EV_CYL_L:
-        return IF_CYL_L
-    if ev == EV_FACE:
-        return IF_FACE
-    if ev == EV_RING:
-        return IF_RING
-    if ev == EV_RING_L:
-        return IF_RING_L
-    return IF_AX
+def tables():
+    """(interfaces, the axial one, event → interface, event → contact): common.hybrid's."""
+    return N_IFACE, IF_AX, _EVENT_INTERFACE, _CONTACTS
+
+
+HOOKS = {"interface": interface, "tables": tables}
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,144 +149,6 @@ def event_values_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
     m = mode[MB_AX]
     ax_on = (rc or rc_l) and (p[PB_AXIAL_LITERAL] == 1.0 or not ac)
     g[EV_AX] = (m * y[B_VZ] if m != 0 else o[O_G_AX]) if ax_on else 1.0
-
-
-@njit(cache=True, error_model="numpy")
-def _sign(v: float) -> int:
-    return 1 if v > 0.0 else (-1 if v < 0.0 else 0)
-
-
-@njit(cache=True, error_model="numpy")
-def _try_stick_b(i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-                 o: np.ndarray, work: np.ndarray, velocity: float) -> None:
-    slot = _iface(i, y, mode, p, o)[0]
-    mode[slot] = 0
-    evaluate_b(t, y, mode, p, dy, o, work)
-    _, margin, force, _, _ = _iface(i, y, mode, p, o)
-    if margin > 0.0:
-        return
-    s = -_sign(force)
-    if s == 0:
-        s = _sign(velocity) if velocity != 0.0 else 1
-    mode[slot] = s
-
-
-@njit(cache=True, error_model="numpy")
-def _contact_onset(i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
-                   dy: np.ndarray, o: np.ndarray, work: np.ndarray, stick_velocity: float) -> None:
-    """A new contact starts its friction in stick if slow enough, else slipping its way."""
-    vel = _iface(i, y, mode, p, o)[3]
-    if abs(vel) < stick_velocity:
-        _try_stick_b(i, t, y, mode, p, dy, o, work, vel)
-    else:
-        mode[_iface(i, y, mode, p, o)[0]] = _sign(vel)
-
-
-@njit(cache=True, error_model="numpy")
-def apply_event_b(
-    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-    o: np.ndarray, work: np.ndarray, stick_velocity: float, stats: np.ndarray,
-) -> None:
-    """Change the mode for event ``ev`` located at (t, y), counting contact onsets in ``stats``."""
-    evaluate_b(t, y, mode, p, dy, o, work)
-    vz = y[B_VZ]
-    if ev == EV_RADIAL or ev == EV_RADIAL_L:
-        upper = ev == EV_RADIAL
-        slot = MB_RC if upper else MB_RC_L
-        if mode[slot] == 1:
-            mode[slot] = 0
-        else:
-            mode[slot] = 1
-            n_i, t_i = (ST_NRC, ST_T_RC) if upper else (ST_NRC_L, ST_T_RC_L)
-            stats[n_i] += 1.0
-            if stats[t_i] < 0.0:
-                stats[t_i] = t
-            evaluate_b(t, y, mode, p, dy, o, work)
-            _contact_onset(IF_CYL if upper else IF_CYL_L, t, y, mode, p, dy, o, work,
-                           stick_velocity)
-            mode[MB_AX] = _sign(vz) if vz != 0.0 else 1
-    elif ev == EV_AXIAL:
-        if mode[MB_AC] == 1:
-            mode[MB_AC] = 0
-            any_rc = mode[MB_RC] == 1 or mode[MB_RC_L] == 1
-            if abs(vz) < stick_velocity and any_rc:
-                evaluate_b(t, y, mode, p, dy, o, work)
-                _try_stick_b(IF_AX, t, y, mode, p, dy, o, work, vz)
-            else:
-                mode[MB_AX] = _sign(vz) if vz != 0.0 else 1
-        else:
-            mode[MB_AC] = 1
-            stats[ST_NAC] += 1.0
-            if stats[ST_T_AC] < 0.0:
-                stats[ST_T_AC] = t
-            evaluate_b(t, y, mode, p, dy, o, work)
-            _contact_onset(IF_FACE, t, y, mode, p, dy, o, work, stick_velocity)
-    else:
-        i = _iface_of_event(ev)
-        slot, _, _, vel, _ = _iface(i, y, mode, p, o)
-        if mode[slot] != 0:
-            _try_stick_b(i, t, y, mode, p, dy, o, work, -mode[slot] * 1.0)
-        else:
-            _try_stick_b(i, t, y, mode, p, dy, o, work, vel)
-    settle_modes_b(t, y, mode, p, dy, o, work)
-
-
-@njit(cache=True, error_model="numpy")
-def settle_modes_b(t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-                   o: np.ndarray, work: np.ndarray) -> None:
-    """Release stuck interfaces whose bound is violated; turn slip directions that oppose
-    the actual slip velocity (model A's settle_modes, per AB)."""
-    settled_other = False
-    for _ in range(12):
-        evaluate_b(t, y, mode, p, dy, o, work)
-        changed = False
-        for i in range(N_IFACE):
-            slot, _, _, vel, _ = _iface(i, y, mode, p, o)
-            if mode[slot] != 0 and mode[slot] * vel < -1e-9:
-                mode[slot] = _sign(vel)
-                changed = True
-        if changed:
-            settled_other = True
-            continue
-        for i in range(N_IFACE):
-            slot, margin, force, _, act = _iface(i, y, mode, p, o)
-            if act and mode[slot] == 0 and margin < 0.0:
-                s = -_sign(force)
-                mode[slot] = s if s != 0 else 1
-                changed = True
-                break
-        if changed:
-            settled_other = True
-            continue
-        # Zero-speed slips take their direction from the forces: ask again once a coupled
-        # interface has changed in this settling (model A's settle_modes).
-        if not settled_other:
-            return
-        for i in range(N_IFACE):
-            slot, _, _, vel, act = _iface(i, y, mode, p, o)
-            if act and mode[slot] != 0 and abs(vel) < ZERO_SLIP:
-                before = mode[slot]
-                _try_stick_b(i, t, y, mode, p, dy, o, work, vel)
-                if mode[slot] != before:
-                    changed = True
-                    break
-        if not changed:
-            return
-
-
-@njit(cache=True, error_model="numpy")
-def turn_slip_b(
-    ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
-    o: np.ndarray, work: np.ndarray, stick_velocity: float,
-) -> bool:
-    """Model B's ``events.turn_slip``: the interface's slip direction from its slip velocity."""
-    evaluate_b(t, y, mode, p, dy, o, work)
-    slot, _, _, vel, _ = _iface(_iface_of_event(ev), y, mode, p, o)
-    if mode[slot] == 0 or mode[slot] * vel >= 0.0 or abs(vel) <= stick_velocity:
-        return False
-    mode[slot] = 1 if vel > 0.0 else -1
-    settle_modes_b(t, y, mode, p, dy, o, work)
-    return True
 
 
 @njit(cache=True, error_model="numpy")
