@@ -126,7 +126,7 @@ def test_memory_does_not_grow_with_the_output(monkeypatch):
     peaks, sizes = [], []
     for t_end in (4.0, 12.0):
         cfg = _cfg(FORWARD, **{"solver.output_in_memory_mb": 0, "stop.t_end_s": t_end})
-        sizes.append(S.n_output_samples(cfg) * len(output.columns(cfg)) * 8)
+        sizes.append(S.n_output_samples(cfg) * output.values_per_sample(cfg) * 8)
         tracemalloc.start()
         res = rd.simulate(cfg)
         peaks.append(tracemalloc.get_traced_memory()[1])
@@ -137,7 +137,7 @@ def test_memory_does_not_grow_with_the_output(monkeypatch):
     # What it needs is the buffers, the analysis blocks and the contact log, about 4.6 MB
     # whatever the run's length (4.53 MB before the station dimension, 4.61 MB with it): a
     # tenth of the 12 s run's output, which a run held in memory would need whole.
-    assert peaks[1] < 0.15 * sizes[1], (peaks, sizes)
+    assert peaks[1] < 0.11 * sizes[1], (peaks, sizes)
 
 
 def test_contact_log_does_not_depend_on_the_output_rate(plain):

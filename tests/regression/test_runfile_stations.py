@@ -89,3 +89,45 @@ def test_figures_and_report_of_an_old_model_b_file():
         assert "Lower AB" in run_report_html(res)
     finally:
         res.close()
+
+
+def test_two_stations_streamed_to_a_file_and_copied_block_by_block(tmp_path):
+    """Model B with both ABs: the run streamed into a file as it goes, the in-memory run, and
+    the streamed run saved again block by block hold the same numbers in the same layout, and
+    each file verifies against its digest."""
+    import rotordrop as rd
+    from rotordrop.touchdown import output
+
+    cfg = rd.load_preset("sun2021_b").with_overrides({"stop.t_end_s": 0.05})
+    ref = rd.simulate(cfg)
+    # The plan counts a value per station (what the memory bound and the disk check use).
+    per_sample = sum(int(np.prod([ref.dataset.sizes[d] for d in v.dims if d != "time"]))
+                     for v in ref.dataset.data_vars.values() if "time" in v.dims)
+    assert output.values_per_sample(cfg) == per_sample > len(output.columns(cfg))
+    streamed = rd.simulate(cfg.with_overrides({"solver.output_in_memory_mb": 0}),
+                           run_file=tmp_path / "streamed.nc")
+    loaded = load_result(tmp_path / "streamed.nc")
+    copied = load_result(save_result(loaded, tmp_path / "copied.nc"))  # lazily read: blockwise
+    try:
+        for res in (streamed, loaded, copied):
+            assert res.dataset["normal_force"].dims == ("time", "station")
+            for name in ref.dataset.variables:
+                a, b = ref.dataset[name].values, res.dataset[name].values
+                assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name
+    finally:
+        for res in (copied, loaded, streamed, ref):
+            res.close()
+
+
+def test_a_station_cannot_be_read_from_a_dataset_without_the_dimension():
+    """A pre-station dataset opened directly (not through load_result): reading its lower AB
+    must fail, not give the upper AB's numbers."""
+    from rotordrop.touchdown.output import read
+
+    raw = xr.open_dataset(OLD["B"], engine="h5netcdf")
+    try:
+        assert read(raw, "normal_force", 0, 5, 0).shape == (5,)
+        with pytest.raises(ValueError, match="no station dimension"):
+            read(raw, "normal_force", 0, 5, 1)
+    finally:
+        raw.close()

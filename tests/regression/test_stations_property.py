@@ -63,6 +63,11 @@ def test_every_station_owns_its_variables_metrics_and_log(cfg):
         # dense output), and its peak-hold column holds it.
         f_max = s[f"{name}_max_normal_force_N"]
         assert f_max == pytest.approx(peak[mine].max(), rel=1e-9)
+        # ... and the windowed maxima and the ball load of station_metrics are its own too.
+        assert np.nanmax(s[f"{name}_max_normal_force_by_window_N"]) == pytest.approx(f_max,
+                                                                                   rel=1e-9)
+        assert s[f"{name}_max_ball_load_N"] == pytest.approx(
+            ds["contact_peak_ball_load"].values[mine].max(), rel=1e-6)
         assert float(ds["normal_force_peak"].sel(station=name).max()) == pytest.approx(
             f_max, rel=1e-9)
         # Deflection and clearance of this station, not the other's.
@@ -77,3 +82,20 @@ def test_every_station_owns_its_variables_metrics_and_log(cfg):
         assert a == b or (a != a and b != b), key
     worst = min((s["upper_whirl_direction"], s["lower_whirl_direction"]), key=WHIRL_SEVERITY.index)
     assert s["whirl_direction"] == worst
+
+
+def test_a_lost_lower_contact_flag_is_caught_at_the_lower_station():
+    """The contact-state check of a station after the first: one sample of the lower AB's flag
+    set off while it penetrates is named for that station, and the upper AB stays clean."""
+    from rotordrop.analysis.contact_state import contact_state_violations
+
+    cfg = next(_random_b_drops(1))
+    ds = rd.simulate(cfg).dataset.load()
+    low = ds["radial_deflection"].sel(station="lower").values
+    i = int(np.argmax(low))
+    assert low[i] > 1e-3 * next(s for s in stations(cfg) if s.name == "lower").clearance_m
+    assert contact_state_violations(ds, cfg)["radial_off_penetrating_at_lower"] == 0
+    ds["radial_contact"].values[i, 1] = 0
+    bad = contact_state_violations(ds, cfg)
+    assert bad["radial_off_penetrating_at_lower"] == 1
+    assert bad["radial_off_penetrating"] == 0

@@ -104,6 +104,9 @@ def test_energy_conserved_with_contact_at_either_bearing(base_b, which):
     ds = res.dataset
     n = res.summary[f"{which}_n_radial_contacts"]
     assert n >= 3
+    # Contacts at the lower AB alone are contacts of the rotor (the invariants count every
+    # station's), so the run is valid.
+    assert res.is_valid, res.summary["invalid_reasons"]
     r = cfg.rotor
     kin = (0.5 * r.mass_kg * (ds.vx0.values**2 + ds.vy0.values**2)
            + 0.5 * r.transverse_inertia_kg_m2 * (ds.tilt_rate_x.values**2 + ds.tilt_rate_y.values**2))

@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from ..config import Config, stations
-from ..touchdown.output import blocks, n_stations
+from ..touchdown.output import blocks
 
 RADIAL_BAND_OF_CLEARANCE = 1e-3  # a flag may lag the geometry by 0.1 % of the clearance ...
 AXIAL_BAND_M = 1e-7  # ... or 0.1 µm axially
@@ -91,7 +91,7 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     block (bounded memory).
     """
     v_stick = cfg.solver.stick_velocity_m_s
-    sts = stations(cfg)[: n_stations(ds)]
+    sts = stations(cfg)
     radial = [(st, "" if st.index == 0 else f"_at_{st.name}") for st in sts]
     station_names = ["radial_contact", "radial_deflection", "normal_force", "sliding_velocity",
                      "tangential_friction", "cylinder_mode"]
@@ -147,8 +147,12 @@ def contact_state_violations(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
 
 
 def _column(values: np.ndarray, k: int) -> np.ndarray:
-    """Station ``k``'s samples of a block (a run file of one station may lack the dimension)."""
-    return values[:, k] if values.ndim == 2 else values
+    """Station ``k``'s samples of a block (a dataset of one station may lack the dimension)."""
+    if values.ndim == 2:
+        return values[:, k]
+    if k:
+        raise ValueError(f"station {k} asked of a dataset without the station dimension")
+    return values
 
 
 def total_violations(counts: dict[str, Any]) -> int:

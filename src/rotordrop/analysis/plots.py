@@ -230,12 +230,17 @@ def plot_whirl(result, ax=None, window: Sequence[float] | None = None):
     ds = result.dataset
     i0, i1 = _rows(ds, window)
     f_s = filter_length_s(result.config)
-    t, w = envelope(ds, lambda a, b: whirl_speed_rows(ds, "whirl_angle", a, b, f_s), i0, i1)
-    ax.plot(t, w, lw=0.8, label="whirl speed (1 spin period average)")
+    labels = _station_labels(result)
+    for k, name in enumerate(labels):
+        at = f", {name}" if name else ""
+        t, w = envelope(ds, lambda a, b, k=k: whirl_speed_rows(ds, "whirl_angle", a, b, f_s, k),
+                        i0, i1)
+        ax.plot(t, w, lw=0.8, label=f"whirl speed{at} (1 spin period average)")
     ax.plot(*envelope(ds, _series(ds, "spin_speed"), i0, i1), lw=0.8, ls="--",
             label="spin speed Ω")
-    ax.plot(*envelope(ds, _series(ds, "inner_ring_speed"), i0, i1), lw=0.8, ls=":",
-            label="inner-ring speed β̇")
+    for k, name in enumerate(labels):
+        ax.plot(*envelope(ds, _series(ds, "inner_ring_speed", k), i0, i1), lw=0.8, ls=":",
+                label=f"inner-ring speed β̇{', ' + name if name else ''}")
     shade_out_of_validity(ax, ds, i0, i1)
     tt = result.summary.get("transition_time_s", np.nan)
     if np.isfinite(tt):

@@ -143,8 +143,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
         ["whirl at the end of the run", f"{s.get('final_whirl_direction', '?')} / "
          f"{s.get('final_whirl_kind', '?')}"],
         ["outside the bearing model's range from",
-         f"{_fmt(s.get('first_out_of_validity_s'))} s" if _finite(s.get("first_out_of_validity_s"))
-         else "never"],
+         "; ".join(f"{_fmt(t)} s ({name})" for name, t in out_of_validity(s, cfg)) or "never"],
         ["transition time T_t (paper rule / sliding window)",
          f"{_fmt(s['transition_time_s'])} s / {_fmt(s['transition_time_sliding_s'])} s"],
         ["max normal force", f"{_fmt(s['max_normal_force_N'])} N ({_fmt(s['max_normal_force_over_C'])} C)"],

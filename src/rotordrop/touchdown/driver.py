@@ -24,9 +24,9 @@ from .output import (
     FileSink,
     MemorySink,
     chunk_values,
-    columns,
     log_values,
     open_lazily,
+    values_per_sample,
 )
 from .pack import (
     absolute_tolerances,
@@ -76,7 +76,7 @@ def run_touchdown(cfg: Config, *, progress: ProgressCallback | bool | None = Non
     wall0 = time.perf_counter()
     dt_out = 1.0 / cfg.solver.output_rate_hz
     n_out = n_output_samples(cfg)
-    planned_bytes = n_out * len(columns(cfg)) * 8
+    planned_bytes = n_out * values_per_sample(cfg) * 8
     spill = planned_bytes > cfg.solver.output_in_memory_mb * 2**20
     path = None
     sink: MemorySink | FileSink = MemorySink(cfg, dt_out)

@@ -122,6 +122,12 @@ def columns(cfg: Config) -> list[Column]:
     return out
 
 
+def values_per_sample(cfg: Config) -> int:
+    """The values a run writes per output sample (a station variable one per station): what
+    its output plan, its memory bound and its disk check count."""
+    return sum(len(c.index) for c in columns(cfg))
+
+
 def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarray,
                  modes: np.ndarray, peaks: np.ndarray) -> dict[str, np.ndarray]:
     """Each variable's values over a block of kernel rows (contiguous copies; a station
@@ -187,21 +193,22 @@ class Digests:
         a = np.ascontiguousarray(values)
         if a.dtype.kind in "OUS":
             # Text (the station names): its characters, whichever way numpy holds them (an
-            # in-memory array of fixed width, or the objects a file's strings are read as).
-            a = np.frombuffer("\0".join(map(str, a.ravel())).encode(), dtype="u1")
-            a = a.reshape(-1) if a.size else np.zeros(0, dtype="u1")
+            # in-memory array of fixed width, the objects a file's strings are read as, bytes).
+            text = "\0".join(v.decode() if isinstance(v, bytes) else str(v) for v in a.ravel())
+            a = np.frombuffer(text.encode(), dtype="u1").copy()
         if name not in self._h:
             self._h[name] = hashlib.sha256()
-            self._meta[name] = (a.dtype.str, 0)
+            self._meta[name] = (a.dtype.str, 0, a.shape[1:])
         self._h[name].update(a.tobytes())
-        dtype, n = self._meta[name]
-        self._meta[name] = (dtype, n + a.shape[0])
+        dtype, n, rest = self._meta[name]
+        self._meta[name] = (dtype, n + a.shape[0], rest)
 
     def hexdigest(self) -> str:
         h = hashlib.sha256()
         for name in sorted(self._h):
-            dtype, n = self._meta[name]
-            h.update(f"{name}|{dtype}|({n},)|{self._h[name].hexdigest()}\n".encode())
+            dtype, n, rest = self._meta[name]
+            shape = str((n, *rest)).replace(" ", "") if rest else f"({n},)"  # 1-D as before
+            h.update(f"{name}|{dtype}|{shape}|{self._h[name].hexdigest()}\n".encode())
         return h.hexdigest()
 
 
@@ -399,6 +406,11 @@ def read(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None,
     var = ds.variables[name]
     if "station" in var.dims and station is not None:
         return np.asarray(var[i0:i1, station].values)
+    if station and name in STATION_VARIABLES:
+        # A dataset from before the station dimension (with_station_dimension reads those):
+        # reading its first station's values for another would be silently wrong.
+        raise ValueError(f"{name!r} has no station dimension: station {station} cannot be read "
+                         "(a run file's dataset from before it: load it with load_result)")
     return np.asarray(var[i0:i1].values)
 
 
@@ -427,7 +439,8 @@ def column_max(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None,
 
 def _lazy(var: xr.Variable) -> xr.Variable:
     """The variable as a dask array in blocks (read when asked for), or read whole where dask
-    is not installed (the files before the station dimension are short runs)."""
+    is not installed: a file from before the station dimension then loads its station
+    variables into memory (runs of that time were written whole in memory too)."""
     try:
         return var.chunk({"time": BLOCK_ROWS})
     except ImportError:
@@ -446,8 +459,13 @@ def with_station_dimension(ds: xr.Dataset, cfg: Config) -> xr.Dataset:
     gone: list[str] = []
     for base in sorted(STATION_VARIABLES):
         slots = [L.station_slot(base, k) for k in range(len(names))]
-        if not all(slot in ds.variables for slot in slots):
+        present = [slot in ds.variables for slot in slots]
+        if not any(present):
             continue
+        if not all(present):
+            raise ValueError(f"not a valid rotordrop run file: {base!r} lacks "
+                             f"{[s for s, p in zip(slots, present, strict=True) if not p]} for "
+                             f"its stations {names}")
         parts = [_lazy(ds[slot].variable) for slot in slots]
         var = xr.Variable.concat(parts, dim="station").transpose("time", "station")
         attrs = dict(ds[base].attrs)
