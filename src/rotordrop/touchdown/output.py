@@ -10,6 +10,7 @@ read back lazily (only what is asked for is read). Both give the same variables,
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from dataclasses import dataclass
 from pathlib import Path
@@ -87,10 +88,16 @@ def station_names(cfg: Config) -> list[str]:
 
 def columns(cfg: Config) -> list[Column]:
     """The run's time-series variables, in file order, with CF ``units`` and ``long_name``."""
+    return list(_columns(cfg.model, len(stations(cfg))))
+
+
+@functools.cache
+def _columns(model: str, n_st: int) -> tuple[Column, ...]:
+    # Built once per model and number of stations (a run asks for it several times; building
+    # it was a tenth of a 50 ms run's time). Its attribute dicts are shared: read, not changed.
     from ..models.rigid_5dof import layout as LB
 
-    model_b = cfg.model == "B"
-    n_st = len(stations(cfg))
+    model_b = model == "B"
     out: list[Column] = []
 
     def add(fields, source):
@@ -119,7 +126,7 @@ def columns(cfg: Config) -> list[Column]:
     add(L.OBS_FIELDS, "obs")
     add(LB.MODE_FIELDS_B if model_b else L.MODE_FIELDS, "mode")
     add(L.PEAK_FIELDS, "peak")
-    return out
+    return tuple(out)
 
 
 def values_per_sample(cfg: Config) -> int:
@@ -253,7 +260,7 @@ class MemorySink:
             return np.zeros((0, n_st) if station else 0, dtype=dtype)
 
         data: dict[str, Any] = {
-            c.name: (c.dims, joined(self._parts.pop(c.name), c.dtype, c.station), c.attrs)
+            c.name: (c.dims, joined(self._parts.pop(c.name), c.dtype, c.station), dict(c.attrs))
             for c in self.cols}
         if self.cfg.solver.contact_log:
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
