@@ -99,3 +99,14 @@ def test_a_lost_lower_contact_flag_is_caught_at_the_lower_station():
     bad = contact_state_violations(ds, cfg)
     assert bad["radial_off_penetrating_at_lower"] == 1
     assert bad["radial_off_penetrating"] == 0
+
+
+def test_tables_show_a_one_station_machine_once_and_every_station_of_two():
+    from rotordrop.analysis.summary import shown_summary
+
+    a = rd.simulate(rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.02}))
+    assert a.summary["upper_max_normal_force_N"] == a.summary["max_normal_force_N"]
+    shown = shown_summary(a.summary, a.config)
+    assert "max_normal_force_N" in shown and not any(k.startswith("upper_") for k in shown)
+    b = rd.simulate(rd.load_preset("sun2021_b").with_overrides({"stop.t_end_s": 0.02}))
+    assert shown_summary(b.summary, b.config) == b.summary

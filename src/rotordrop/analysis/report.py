@@ -13,7 +13,7 @@ from typing import Any
 
 from .._version import __version__
 from ..config import Config, stations
-from .summary import out_of_validity
+from .summary import out_of_validity, shown_summary
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -182,7 +182,8 @@ def _run_section(result, source: str, level: int) -> list[str]:
                 f"{tag}: normal force with the rated loads and the force windows (cf. paper Fig 5)"),
         _figure(figure_png(plot_axial(result)), f"{tag}: axial motion, first 0.05 s (cf. paper Fig 7)"),
         _figure(figure_png(plot_whirl(result)), f"{tag}: whirl, spin and inner-ring speeds"),
-        f"<{h2}>Metrics</{h2}>", _table(["metric", "value"], [[k, v] for k, v in s.items()]),
+        f"<{h2}>Metrics</{h2}>", _table(["metric", "value"],
+                                           [[k, v] for k, v in shown_summary(s, cfg).items()]),
         f"<{h2}>Case and provenance</{h2}>",
         _table(["key", "value", "unit", "provenance", "source"], case_rows),
         f"<{h2}>Solver statistics</{h2}>",

@@ -36,3 +36,14 @@ def out_of_validity(summary: dict[str, Any], cfg: Config) -> list[tuple[str, flo
             out.append(("the auxiliary bearing" if len(sts) == 1
                         else f"the {st.name} auxiliary bearing", t))
     return out
+
+
+def shown_summary(summary: dict[str, Any], cfg: Config) -> dict[str, Any]:
+    """The summary as tables show it: a machine of one station shows its metrics once, under
+    the bare keys (the summary itself keeps them under the station's name too)."""
+    sts = stations(cfg)
+    if len(sts) > 1:
+        return dict(summary)
+    prefix = f"{sts[0].name}_"
+    return {k: v for k, v in summary.items()
+            if not (k.startswith(prefix) and k[len(prefix):] in summary)}

@@ -108,7 +108,9 @@ def simulate(
     if not quiet:
         typer.echo(f"rotordrop: {cfg.case_name}, c_Tf = "
                    f"{cfg.auxiliary_bearing.friction_torque_coefficient:g}: {res.termination}")
-        typer.echo(summary_table(res.summary))
+        from ..analysis.summary import shown_summary
+
+        typer.echo(summary_table(shown_summary(res.summary, res.config)))
         if output is not None:
             typer.echo(f"run file: {output}")
     for line in validity_warnings(res.summary, res.config):
