@@ -244,3 +244,25 @@ FIRST_TIME_STATS = tuple(i for name, i in STAT_INDEX.items()
 def station_stat(name: str, k: int) -> int:
     """The statistics table's index of station ``k``'s statistic ``name``."""
     return STAT_INDEX[station_slot(name, k)]
+
+
+# Station k's observables, events and statistics (model B's second station in the *_lower slots).
+O_FN_K = (O_FN, O_FN_L)
+O_FN_EL_K = (O_FN_EL, O_FN_EL_L)
+O_FF_K = (O_FF, O_FF_L)
+O_TR_K = (O_TR, O_TR_L)
+O_TIE_K = (O_TIE, O_TIE_L)
+O_DR_K = (O_DR, O_DR_L)
+O_DV_K = (O_DV, O_DV_L)
+O_R_K = (O_R, O_R_L)
+O_AD_K = (O_AD, O_AD_L)
+O_QMAX_K = (O_QMAX, O_QMAX_L)
+O_KR_K = (O_KR, O_KR_L)
+O_G_CYL_K = (O_G_CYL, O_G_CYL_L)
+O_G_RING_K = (O_G_RING, O_G_RING_L)
+O_VALID_K = (O_VALID, O_VALID_L)
+EV_RADIAL_K = (EV_RADIAL, EV_RADIAL_L)
+EV_CYL_K = (EV_CYL, EV_CYL_L)
+EV_RING_K = (EV_RING, EV_RING_L)
+ST_NRC_K = (ST_NRC, ST_NRC_L)
+ST_T_RC_K = (ST_T_RC, ST_T_RC_L)

@@ -110,3 +110,24 @@ MODE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
 )
 N_MODE_B = len(MODE_FIELDS_B)
 MB_RC, MB_RC_L, MB_AC, MB_CYL, MB_CYL_L, MB_FACE, MB_RING, MB_RING_L, MB_AX = range(N_MODE_B)
+
+# ---- per station ------------------------------------------------------------------------------
+# Station k's entries in the tables above (0: the upper AB, 1: the lower), so that the kernels
+# loop over the stations instead of writing each AB's lines out.
+N_ST = 2
+B_BE_K = (B_BE, B_BE_L)
+B_BD_K = (B_BD, B_BD_L)
+B_AL_K = (B_AL, B_AL_L)
+PB_H_K = (PB_H_U, PB_H_L)
+PB_R_I_K = (PB_R_I, PB_R_I_L)
+PB_CLEAR_K = (PB_CLEAR, PB_CLEAR_L)
+PB_MU_K = (PB_MU, PB_MU_L)
+PB_MU_S_K = (PB_MU_S, PB_MU_S_L)
+PB_C_D_K = (PB_C_D, PB_C_D_L)
+PB_CTF_K = (PB_CTF, PB_CTF_L)
+PB_J_IR_K = (PB_J_IR, PB_J_IR_L)
+PB_BREAKAWAY_K = (PB_BREAKAWAY, PB_BREAKAWAY_L)
+PB_PAIR_K = (PB_PAIR, PB_PAIR_L)
+MB_RC_K = (MB_RC, MB_RC_L)
+MB_CYL_K = (MB_CYL, MB_CYL_L)
+MB_RING_K = (MB_RING, MB_RING_L)

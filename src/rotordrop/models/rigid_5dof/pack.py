@@ -20,27 +20,20 @@ N_ERR = LB.N_ERR_B
 
 
 def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
-    """Model B's parameter vector: upper AB row block at ``PB_ROW``, the lower one after it."""
+    """Model B's parameter vector: station k's bearing row block at ``PB_ROW + k ROW_SIZE``.
+
+    A lower AB switched off keeps its slots, filled with the upper AB's values (inactive)."""
     r = cfg.rotor
-    ab = cfg.auxiliary_bearing
     sts = stations(cfg)
-    low = sts[-1]  # a lower AB switched off repeats the upper's numbers (and is inactive)
-    lab = low.bearing
-    p = np.zeros(LB.N_PARAM_BASE_B + 2 * ROW_SIZE)
+    p = np.zeros(LB.N_PARAM_BASE_B + LB.N_ST * ROW_SIZE)
     p[LB.PB_MASS] = r.mass_kg
     p[LB.PB_JD] = r.transverse_inertia_kg_m2
     p[LB.PB_JP] = r.polar_inertia_kg_m2
-    p[LB.PB_H_U] = r.bearing_distance_m
-    p[LB.PB_H_L] = -(r.lower_bearing_distance_m or r.bearing_distance_m)
     p[LB.PB_LOWER_ON] = 1.0 if len(sts) == 2 else 0.0
     p[LB.PB_COM_FIXED] = 1.0 if r.center_of_mass_fixed else 0.0
     p[LB.PB_AXIAL_AT] = 1.0 if cfg.geometry.axial_bearing == "lower" else 0.0
     p[LB.PB_R_J] = 0.5 * r.journal_diameter_m
-    p[LB.PB_R_I] = 0.5 * cfg.inner_ring_bore_m
-    p[LB.PB_R_I_L] = 0.5 * r.journal_diameter_m + low.clearance_m
     p[LB.PB_R_E] = cfg.face_radius_m
-    p[LB.PB_CLEAR] = cfg.geometry.radial_clearance_m
-    p[LB.PB_CLEAR_L] = low.clearance_m
     p[LB.PB_GAP_A] = cfg.geometry.axial_gap_m
     p[LB.PB_E_STATIC] = r.static_unbalance_kg_m
     p[LB.PB_COS_STATIC] = np.cos(r.static_unbalance_phase_rad)
@@ -49,26 +42,28 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     p[LB.PB_COS_COUPLE] = np.cos(r.couple_phase)
     p[LB.PB_SIN_COUPLE] = np.sin(r.couple_phase)
     p[LB.PB_GRAV] = cfg.gravity_m_s2
-    p[LB.PB_MU] = cfg.friction.coefficient
-    p[LB.PB_MU_S] = cfg.friction.mu_s
-    p[LB.PB_MU_L] = low.mu
-    p[LB.PB_MU_S_L] = low.mu_s
-    p[LB.PB_C_D] = cfg.damping.coefficient_s
-    p[LB.PB_C_D_L] = low.c_d
-    p[LB.PB_CTF] = ab.friction_torque_coefficient
-    p[LB.PB_CTF_L] = lab.friction_torque_coefficient
-    p[LB.PB_J_IR] = ab.ring_inertia_kg_m2
-    p[LB.PB_J_IR_L] = lab.ring_inertia_kg_m2
-    p[LB.PB_BREAKAWAY] = ab.breakaway_torque_factor
-    p[LB.PB_BREAKAWAY_L] = lab.breakaway_torque_factor
     p[LB.PB_AXIAL_LITERAL] = 1.0 if cfg.friction.axial == "literal" else 0.0
-    p[LB.PB_PAIR] = 1.0 if ab.arrangement == "duplex_db" else 0.0
-    p[LB.PB_PAIR_L] = 1.0 if lab.arrangement == "duplex_db" else 0.0
     p[LB.PB_HYST] = cfg.solver.stick_hysteresis
     p[LB.PB_TAU_B] = cfg.solver.baumgarte_time_s
-    if with_bearings:
-        p[LB.PB_ROW : LB.PB_ROW + ROW_SIZE] = ab.row.kernel_params
-        p[LB.PB_ROW + ROW_SIZE : LB.PB_ROW + 2 * ROW_SIZE] = lab.row.kernel_params
+    for k in range(LB.N_ST):
+        st = sts[min(k, len(sts) - 1)]
+        ab = st.bearing
+        # The upper AB's bore as the case states it (d_R + 2c)/2; a later one's from its own c.
+        p[LB.PB_R_I_K[k]] = (0.5 * cfg.inner_ring_bore_m if k == 0
+                             else 0.5 * r.journal_diameter_m + st.clearance_m)
+        p[LB.PB_H_K[k]] = (r.bearing_distance_m if k == 0
+                           else -(r.lower_bearing_distance_m or r.bearing_distance_m))
+        p[LB.PB_CLEAR_K[k]] = st.clearance_m
+        p[LB.PB_MU_K[k]] = st.mu
+        p[LB.PB_MU_S_K[k]] = st.mu_s
+        p[LB.PB_C_D_K[k]] = st.c_d
+        p[LB.PB_CTF_K[k]] = ab.friction_torque_coefficient
+        p[LB.PB_J_IR_K[k]] = ab.ring_inertia_kg_m2
+        p[LB.PB_BREAKAWAY_K[k]] = ab.breakaway_torque_factor
+        p[LB.PB_PAIR_K[k]] = 1.0 if ab.arrangement == "duplex_db" else 0.0
+        if with_bearings:
+            row = LB.PB_ROW + k * ROW_SIZE
+            p[row : row + ROW_SIZE] = ab.row.kernel_params
     return p
 
 
@@ -86,8 +81,8 @@ def initial_state(cfg: Config) -> np.ndarray:
     y[LB.B_VZ] = s.vz_m_s
     y[LB.B_TH] = s.spin_angle_rad
     y[LB.B_OM] = s.spin_speed_rad_s
-    y[LB.B_BD] = s.inner_ring_speed_rad_s
-    y[LB.B_BD_L] = s.inner_ring_speed_rad_s
+    for k in range(LB.N_ST):
+        y[LB.B_BD_K[k]] = s.inner_ring_speed_rad_s
     y[LB.B_PX] = s.tilt_x_rad
     y[LB.B_PY] = s.tilt_y_rad
     y[LB.B_WX] = s.tilt_rate_x_rad_s
@@ -115,15 +110,14 @@ def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float) -> np.nd
     from .rhs import ab_point
 
     mode = np.zeros(LB.N_MODE_B, dtype=np.int64)
-    xu, yu, _, _ = ab_point(y, p[LB.PB_H_U])
-    xl, yl, _, _ = ab_point(y, p[LB.PB_H_L])
-    mode[LB.MB_RC] = 1 if np.hypot(xu, yu) > p[LB.PB_CLEAR] else 0
-    if p[LB.PB_LOWER_ON] == 1.0:
-        mode[LB.MB_RC_L] = 1 if np.hypot(xl, yl) > p[LB.PB_CLEAR_L] else 0
-    mode[LB.MB_AC] = 1 if -(y[LB.B_Z] + p[LB.PB_GAP_A]) > 0 else 0
-    for k in (LB.MB_CYL, LB.MB_CYL_L, LB.MB_FACE, LB.MB_AX):
-        mode[k] = 1
     ring = 0 if inner_ring_speed == 0.0 else int(np.sign(inner_ring_speed))
-    mode[LB.MB_RING] = ring
-    mode[LB.MB_RING_L] = ring
+    for k in range(LB.N_ST):
+        x, yy, _, _ = ab_point(y, p[LB.PB_H_K[k]])
+        if k == 0 or p[LB.PB_LOWER_ON] == 1.0:
+            mode[LB.MB_RC_K[k]] = 1 if np.hypot(x, yy) > p[LB.PB_CLEAR_K[k]] else 0
+        mode[LB.MB_CYL_K[k]] = 1
+        mode[LB.MB_RING_K[k]] = ring
+    mode[LB.MB_AC] = 1 if -(y[LB.B_Z] + p[LB.PB_GAP_A]) > 0 else 0
+    for k in (LB.MB_FACE, LB.MB_AX):
+        mode[k] = 1
     return mode

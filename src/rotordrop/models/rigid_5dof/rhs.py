@@ -20,44 +20,30 @@ from numba import njit
 
 from ...bearing.layout import ROW_SIZE
 from ..common.layout import (
-    O_AD,
-    O_AD_L,
+    O_AD_K,
     O_DA,
-    O_DR,
-    O_DR_L,
-    O_DV,
-    O_DV_L,
-    O_FF,
-    O_FF_L,
-    O_FN,
-    O_FN_EL,
-    O_FN_EL_L,
-    O_FN_L,
+    O_DR_K,
+    O_DV_K,
+    O_FF_K,
+    O_FN_EL_K,
+    O_FN_K,
     O_FZ,
     O_FZR,
     O_G_AX,
-    O_G_CYL,
-    O_G_CYL_L,
+    O_G_CYL_K,
     O_G_FACE,
-    O_G_RING,
-    O_G_RING_L,
+    O_G_RING_K,
     O_IN_CONTACT,
     O_IN_RC,
     O_KA,
-    O_KR,
-    O_KR_L,
-    O_QMAX,
-    O_QMAX_L,
-    O_R,
-    O_R_L,
+    O_KR_K,
+    O_QMAX_K,
+    O_R_K,
     O_TCONTACT,
     O_TE,
-    O_TIE,
-    O_TIE_L,
-    O_TR,
-    O_TR_L,
-    O_VALID,
-    O_VALID_L,
+    O_TIE_K,
+    O_TR_K,
+    O_VALID_K,
     O_VE,
 )
 from ..common.physics import (
@@ -68,12 +54,9 @@ from ..common.physics import (
 from ..common.station import station
 from ..common.stick import solve_stick
 from .layout import (
-    B_AL,
-    B_AL_L,
-    B_BD,
-    B_BD_L,
-    B_BE,
-    B_BE_L,
+    B_AL_K,
+    B_BD_K,
+    B_BE_K,
     B_EAX,
     B_ECYL,
     B_EDAMP,
@@ -95,47 +78,35 @@ from .layout import (
     B_Z,
     MB_AC,
     MB_AX,
-    MB_CYL,
-    MB_CYL_L,
+    MB_CYL_K,
     MB_FACE,
-    MB_RC,
-    MB_RC_L,
-    MB_RING,
-    MB_RING_L,
+    MB_RC_K,
+    MB_RING_K,
+    N_ST,
     PB_AXIAL_AT,
     PB_AXIAL_LITERAL,
-    PB_BREAKAWAY,
-    PB_BREAKAWAY_L,
-    PB_C_D,
-    PB_C_D_L,
-    PB_CLEAR,
-    PB_CLEAR_L,
+    PB_BREAKAWAY_K,
+    PB_C_D_K,
+    PB_CLEAR_K,
     PB_COM_FIXED,
     PB_COS_COUPLE,
     PB_COS_STATIC,
-    PB_CTF,
-    PB_CTF_L,
+    PB_CTF_K,
     PB_E_STATIC,
     PB_GAP_A,
     PB_GRAV,
-    PB_H_L,
-    PB_H_U,
+    PB_H_K,
     PB_HYST,
-    PB_J_IR,
-    PB_J_IR_L,
+    PB_J_IR_K,
     PB_JD,
     PB_JP,
     PB_LOWER_ON,
     PB_MASS,
-    PB_MU,
-    PB_MU_L,
-    PB_MU_S,
-    PB_MU_S_L,
-    PB_PAIR,
-    PB_PAIR_L,
+    PB_MU_K,
+    PB_MU_S_K,
+    PB_PAIR_K,
     PB_R_E,
-    PB_R_I,
-    PB_R_I_L,
+    PB_R_I_K,
     PB_R_J,
     PB_ROW,
     PB_SIN_COUPLE,
@@ -163,23 +134,49 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
     return x, yy, vx, vy
 
 
+# Scratch rows of ``work`` for the stations' values (one column per station); the stick system
+# uses work[60:100].
+(W_NX, W_NY, W_R, W_RD, W_AD, W_DV, W_FN, W_FE, W_KR, W_Q, W_TR, W_TB, W_VAL, W_FZ, W_IN_RC,
+ W_ACTIVE) = range(16)
+N_W = 16
+
+
 @njit(cache=True, error_model="numpy")
-def _bearing(
-    k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, h: float, active: bool, da_c: float,
-    ax_at: int, Om: float,
-):
-    """The station of AB ``k`` (0 upper, 1 lower) at signed height h: its parameters and
-    states, handed to the one station function of every model."""
-    up = k == 0
-    x, yy, vx, vy = ab_point(y, h)
-    (nx, ny, r, rdot, _, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el) = station(
-        x, yy, vx, vy, Om, y[B_BD] if up else y[B_BD_L],
-        (mode[MB_RING] if up else mode[MB_RING_L]) == 0, active, da_c, k == ax_at, p[PB_R_J],
-        p[PB_R_I] if up else p[PB_R_I_L], p[PB_CLEAR] if up else p[PB_CLEAR_L],
-        p[PB_C_D] if up else p[PB_C_D_L], p[PB_CTF] if up else p[PB_CTF_L],
-        p[PB_BREAKAWAY] if up else p[PB_BREAKAWAY_L],
-        (p[PB_PAIR] if up else p[PB_PAIR_L]) == 1.0, p, PB_ROW + k * ROW_SIZE)
-    return nx, ny, r, rdot, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el
+def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float, ax_at: int,
+                    Om: float, sv: np.ndarray) -> None:
+    """Each station's contact (the one station function of every model) at its AB point, into
+    the columns of ``sv``: AB k at signed height h_k, active unless it is a lower AB switched
+    off."""
+    lower_on = p[PB_LOWER_ON] == 1.0
+    for k in range(N_ST):
+        active = k == 0 or lower_on
+        x, yy, vx, vy = ab_point(y, p[PB_H_K[k]])
+        (nx, ny, r, rdot, _, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el) = station(
+            x, yy, vx, vy, Om, y[B_BD_K[k]], mode[MB_RING_K[k]] == 0, active, da_c, k == ax_at,
+            p[PB_R_J], p[PB_R_I_K[k]], p[PB_CLEAR_K[k]], p[PB_C_D_K[k]], p[PB_CTF_K[k]],
+            p[PB_BREAKAWAY_K[k]], p[PB_PAIR_K[k]] == 1.0, p, PB_ROW + k * ROW_SIZE)
+        sv[W_NX, k] = nx
+        sv[W_NY, k] = ny
+        sv[W_R, k] = r
+        sv[W_RD, k] = rdot
+        sv[W_AD, k] = ad
+        sv[W_DV, k] = dv
+        sv[W_FN, k] = Fn
+        sv[W_FE, k] = fn
+        sv[W_KR, k] = kr
+        sv[W_Q, k] = q
+        sv[W_TR, k] = T_run
+        sv[W_TB, k] = T_brk
+        sv[W_VAL, k] = valid
+        sv[W_FZ, k] = fz_el
+        sv[W_IN_RC, k] = 1.0 if (active and mode[MB_RC_K[k]] == 1 and Fn > 0.0) else 0.0
+        sv[W_ACTIVE, k] = 1.0 if active else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _mobility(inv_m: float, Jd: float, h: float, g: float) -> float:
+    """The lateral mobility of AB point h to a force at AB point g: 1/m + h g / J_d."""
+    return inv_m + h * g / Jd
 
 
 @njit(cache=True, error_model="numpy")
@@ -187,7 +184,10 @@ def evaluate_b(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray,
 ) -> None:
-    """State derivative ``dy`` and observables ``o`` of model B at (t, y) in ``mode``."""
+    """State derivative ``dy`` and observables ``o`` of model B at (t, y) in ``mode``.
+
+    The stations' sums are formed as sums of their own (then added to the rotor's terms), in
+    station order."""
     m = p[PB_MASS]
     Jd = p[PB_JD]
     Jp = p[PB_JP]
@@ -196,25 +196,19 @@ def evaluate_b(
     R_e = p[PB_R_E]
     hyst = p[PB_HYST]
     tau = p[PB_TAU_B]
-    lower_on = p[PB_LOWER_ON] == 1.0
     ax_at = 1 if p[PB_AXIAL_AT] == 1.0 else 0
     Om = y[B_OM]
     vz = y[B_VZ]
     wx = y[B_WX]
     wy = y[B_WY]
-    h0 = p[PB_H_U]
-    h1 = p[PB_H_L]
     da = -(y[B_Z] + p[PB_GAP_A])
     da_c = da if da > 0.0 else 0.0
-    (nx0, ny0, r0, rd0, ad0, dv0, Fn0, Fe0, kr0, q0, Tr0, Tb0, val0, fz0) = _bearing(
-        0, y, mode, p, h0, True, da_c, ax_at, Om)
-    (nx1, ny1, r1, rd1, ad1, dv1, Fn1, Fe1, kr1, q1, Tr1, Tb1, val1, fz1) = _bearing(
-        1, y, mode, p, h1, lower_on, da_c, ax_at, Om)
-    Fz_el = fz0 + fz1
-    Fz, ka = sopanen_damped_force(Fz_el, da_c, -vz, p[PB_C_D] if ax_at == 0 else p[PB_C_D_L])
-
-    in_rc0 = mode[MB_RC] == 1 and Fn0 > 0.0
-    in_rc1 = lower_on and mode[MB_RC_L] == 1 and Fn1 > 0.0
+    sv = work[0 : N_W * N_ST].reshape((N_W, N_ST))
+    _station_values(y, mode, p, da_c, ax_at, Om, sv)
+    Fz_el = sv[W_FZ, 0]
+    for k in range(1, N_ST):
+        Fz_el += sv[W_FZ, k]
+    Fz, ka = sopanen_damped_force(Fz_el, da_c, -vz, p[PB_C_D_K[ax_at]])
     in_axial = mode[MB_AC] == 1 and Fz > 0.0
 
     # ---- free accelerations (all friction λ = 0) -------------------------------------------------
@@ -230,192 +224,191 @@ def evaluate_b(
     uc = p[PB_U_COUPLE] * O2
     Mcy = uc * (ct * p[PB_COS_COUPLE] - st * p[PB_SIN_COUPLE])
     Mcx = -uc * (st * p[PB_COS_COUPLE] + ct * p[PB_SIN_COUPLE])
-    Qx0 = Fsx
-    Qy0 = Fsy
-    Mx0 = Mcx
-    My0 = Mcy
-    Qx0 += -Fn0 * nx0 - Fn1 * nx1
-    Qy0 += -Fn0 * ny0 - Fn1 * ny1
-    Mx0 += h0 * Fn0 * ny0 + h1 * Fn1 * ny1
-    My0 += -h0 * Fn0 * nx0 - h1 * Fn1 * nx1
-    ax0 = Qx0 * inv_m
-    ay0 = Qy0 * inv_m
-    apx = (Mx0 - Jp * Om * wy) / Jd
-    apy = (My0 + Jp * Om * wx) / Jd
+    h0 = p[PB_H_K[0]]
+    sqx = -sv[W_FN, 0] * sv[W_NX, 0]
+    sqy = -sv[W_FN, 0] * sv[W_NY, 0]
+    smx = h0 * sv[W_FN, 0] * sv[W_NY, 0]
+    smy = -h0 * sv[W_FN, 0] * sv[W_NX, 0]
+    for k in range(1, N_ST):
+        h = p[PB_H_K[k]]
+        sqx -= sv[W_FN, k] * sv[W_NX, k]
+        sqy -= sv[W_FN, k] * sv[W_NY, k]
+        smx += h * sv[W_FN, k] * sv[W_NY, k]
+        smy -= h * sv[W_FN, k] * sv[W_NX, k]
+    ax0 = (Fsx + sqx) * inv_m
+    ay0 = (Fsy + sqy) * inv_m
+    apx = ((Mcx + smx) - Jp * Om * wy) / Jd
+    apy = ((Mcy + smy) + Jp * Om * wx) / Jd
 
-    # ---- stick system over λ = (F_f,u, F_f,l, T_e, T_r,u, T_r,l) ------------------------------
-    A = work[60:85].reshape((5, 5))
-    b = work[85:90]
-    lam = work[90:95]
-    stuck = work[95:100]
-    for i in range(25):
+    # ---- stick system over λ = (F_f,k …, T_e, T_r,k …) --------------------------------------------
+    n_l = 2 * N_ST + 1
+    i_e = N_ST  # the end face's torque; ring torques at N_ST + 1 + k
+    A = work[60 : 60 + n_l * n_l].reshape((n_l, n_l))
+    b = work[85 : 85 + n_l]
+    lam = work[90 : 90 + n_l]
+    stuck = work[95 : 95 + n_l]
+    for i in range(n_l * n_l):
         work[60 + i] = 0.0
-    J_u = p[PB_J_IR]
-    J_l = p[PB_J_IR_L]
-    R_iu = p[PB_R_I]
-    R_il = p[PB_R_I_L]
-    txu, tyu = -ny0, nx0
-    txl, tyl = -ny1, nx1
-    mu_uu = inv_m + h0 * h0 / Jd
-    mu_ll = inv_m + h1 * h1 / Jd
-    mu_ul = inv_m + h0 * h1 / Jd
-    A[0, 0] = mu_uu + R_j * R_j / Jp + R_iu * R_iu / J_u
-    A[0, 1] = (txu * txl + tyu * tyl) * mu_ul + R_j * R_j / Jp
-    A[0, 2] = R_j / Jp + (R_iu / J_u if ax_at == 0 else 0.0)
-    A[0, 3] = -R_iu / J_u
-    A[1, 1] = mu_ll + R_j * R_j / Jp + R_il * R_il / J_l
-    A[1, 2] = R_j / Jp + (R_il / J_l if ax_at == 1 else 0.0)
-    A[1, 4] = -R_il / J_l
-    A[2, 2] = 1.0 / Jp + (1.0 / J_u if ax_at == 0 else 1.0 / J_l)
-    A[2, 3] = -1.0 / J_u if ax_at == 0 else 0.0
-    A[2, 4] = -1.0 / J_l if ax_at == 1 else 0.0
-    A[3, 3] = 1.0 / J_u
-    A[4, 4] = 1.0 / J_l
-    for i in range(5):
+    J_a = p[PB_J_IR_K[ax_at]]
+    for k in range(N_ST):
+        h = p[PB_H_K[k]]
+        R_i = p[PB_R_I_K[k]]
+        J_k = p[PB_J_IR_K[k]]
+        tx, ty = -sv[W_NY, k], sv[W_NX, k]
+        A[k, k] = _mobility(inv_m, Jd, h, h) + R_j * R_j / Jp + R_i * R_i / J_k
+        for j in range(k + 1, N_ST):
+            A[k, j] = ((tx * -sv[W_NY, j] + ty * sv[W_NX, j]) * _mobility(inv_m, Jd, h, p[PB_H_K[j]])
+                       + R_j * R_j / Jp)
+        A[k, i_e] = R_j / Jp + (R_i / J_k if ax_at == k else 0.0)
+        A[k, i_e + 1 + k] = -R_i / J_k
+        A[i_e, i_e + 1 + k] = -1.0 / J_k if ax_at == k else 0.0
+        A[i_e + 1 + k, i_e + 1 + k] = 1.0 / J_k
+    A[i_e, i_e] = 1.0 / Jp + 1.0 / J_a
+    for i in range(n_l):
         for j in range(i):
             A[i, j] = A[j, i]
-    bd_a = y[B_BD] if ax_at == 0 else y[B_BD_L]
-    # Free tangential rate of each AB point: t·a − ṙ α̇ (the turning of t).
-    a0x, a0y = ax0 + h0 * apy, ay0 - h0 * apx
-    a1x, a1y = ax0 + h1 * apy, ay0 - h1 * apx
-    free0 = (a0x * txu + a0y * tyu - rd0 * ad0) if r0 > 1e-3 * p[PB_CLEAR] else 0.0
-    free1 = (a1x * txl + a1y * tyl - rd1 * ad1) if r1 > 1e-3 * p[PB_CLEAR_L] else 0.0
-    b[0] = -dv0 / tau - free0
-    b[1] = -dv1 / tau - free1
-    b[2] = -(Om - bd_a) / tau
-    b[3] = -y[B_BD] / tau
-    b[4] = -y[B_BD_L] / tau
-    mu = p[PB_MU]
-    mu_l = p[PB_MU_L]
-    cyl0 = mode[MB_CYL]
-    cyl1 = mode[MB_CYL_L]
+    bd_a = y[B_BD_K[ax_at]]
     face = mode[MB_FACE]
-    ring0 = mode[MB_RING]
-    ring1 = mode[MB_RING_L]
-    stuck[0] = 1.0 if (in_rc0 and cyl0 == 0) else 0.0
-    stuck[1] = 1.0 if (in_rc1 and cyl1 == 0) else 0.0
-    stuck[2] = 1.0 if (in_axial and face == 0) else 0.0
-    stuck[3] = 1.0 if ring0 == 0 else 0.0
-    stuck[4] = 1.0 if (lower_on and ring1 == 0) else 0.0
-    lam[0] = coulomb_slip_force(mu, Fn0, cyl0) if (in_rc0 and cyl0 != 0) else 0.0
-    lam[1] = coulomb_slip_force(mu_l, Fn1, cyl1) if (in_rc1 and cyl1 != 0) else 0.0
-    lam[2] = coulomb_slip_force(mu if ax_at == 0 else mu_l, Fz * R_e, face) if (
+    for k in range(N_ST):
+        h = p[PB_H_K[k]]
+        tx, ty = -sv[W_NY, k], sv[W_NX, k]
+        # Free tangential rate of the AB point: t·a − ṙ α̇ (the turning of t).
+        akx, aky = ax0 + h * apy, ay0 - h * apx
+        free = ((akx * tx + aky * ty - sv[W_RD, k] * sv[W_AD, k])
+                if sv[W_R, k] > 1e-3 * p[PB_CLEAR_K[k]] else 0.0)
+        b[k] = -sv[W_DV, k] / tau - free
+        b[i_e + 1 + k] = -y[B_BD_K[k]] / tau
+        in_rc = sv[W_IN_RC, k] == 1.0
+        cyl = mode[MB_CYL_K[k]]
+        ring = mode[MB_RING_K[k]]
+        active = sv[W_ACTIVE, k] == 1.0
+        stuck[k] = 1.0 if (in_rc and cyl == 0) else 0.0
+        stuck[i_e + 1 + k] = 1.0 if (active and ring == 0) else 0.0
+        lam[k] = coulomb_slip_force(p[PB_MU_K[k]], sv[W_FN, k], cyl) if (
+            in_rc and cyl != 0) else 0.0
+        lam[i_e + 1 + k] = -sv[W_TR, k] * ring if (active and ring != 0) else 0.0
+    b[i_e] = -(Om - bd_a) / tau
+    stuck[i_e] = 1.0 if (in_axial and face == 0) else 0.0
+    lam[i_e] = coulomb_slip_force(p[PB_MU_K[ax_at]], Fz * R_e, face) if (
         in_axial and face != 0) else 0.0
-    lam[3] = -Tr0 * ring0 if ring0 != 0 else 0.0
-    lam[4] = -Tr1 * ring1 if (lower_on and ring1 != 0) else 0.0
-    if stuck[0] + stuck[1] + stuck[2] + stuck[3] + stuck[4] > 0.0:
-        solve_stick(A, b, stuck, lam, 5)
-    Ffu = lam[0]
-    Ffl = lam[1]
-    Te = lam[2]
-    Tru = lam[3]
-    Trl = lam[4]
-    mu_s = p[PB_MU_S]
-    mu_s_l = p[PB_MU_S_L]
-    mu_s_a = mu_s if ax_at == 0 else mu_s_l
-    o[O_G_CYL] = mu_s * Fn0 * (1.0 + hyst) - abs(Ffu)
-    o[O_G_CYL_L] = mu_s_l * Fn1 * (1.0 + hyst) - abs(Ffl)
+    n_stuck = 0.0
+    for i in range(n_l):
+        n_stuck += stuck[i]
+    if n_stuck > 0.0:
+        solve_stick(A, b, stuck, lam, n_l)
+    Te = lam[i_e]
+    for k in range(N_ST):
+        o[O_G_CYL_K[k]] = p[PB_MU_S_K[k]] * sv[W_FN, k] * (1.0 + hyst) - abs(lam[k])
+        o[O_G_RING_K[k]] = sv[W_TB, k] * (1.0 + hyst) - abs(lam[i_e + 1 + k])
+    mu_s_a = p[PB_MU_S_K[ax_at]]
     o[O_G_FACE] = mu_s_a * Fz * R_e * (1.0 + hyst) - abs(Te)
-    o[O_G_RING] = Tb0 * (1.0 + hyst) - abs(Tru)
-    o[O_G_RING_L] = Tb1 * (1.0 + hyst) - abs(Trl)
 
     # ---- axial cylinder friction, both ABs together (model.md §6.3) -------------------------------
-    any_rc = in_rc0 or in_rc1
-    N_ax = (Fn0 if in_rc0 else 0.0) + (Fn1 if in_rc1 else 0.0)
+    any_rc = False
+    N_ax = 0.0
+    for k in range(N_ST):
+        in_rc = sv[W_IN_RC, k] == 1.0
+        any_rc = any_rc or in_rc
+        N_ax += sv[W_FN, k] if in_rc else 0.0
     axial_active = any_rc and (p[PB_AXIAL_LITERAL] == 1.0 or mode[MB_AC] == 0)
     Fzr = 0.0
     o[O_G_AX] = 1.0
     if axial_active:
         if mode[MB_AX] == 0:
             Fzr = -m * vz / tau + m * p[PB_GRAV] - Fz
-            o[O_G_AX] = mu_s * N_ax * (1.0 + hyst) - abs(Fzr)
+            o[O_G_AX] = p[PB_MU_S_K[0]] * N_ax * (1.0 + hyst) - abs(Fzr)
         else:
-            Fzr = coulomb_slip_force(mu, N_ax, mode[MB_AX])
+            Fzr = coulomb_slip_force(p[PB_MU_K[0]], N_ax, mode[MB_AX])
 
     # ---- equations of motion (model.md Eq. 2.3-2.6) ------------------------------------------
-    Qx = Fsx
-    Qy = Fsy
-    Mx = Mcx
-    My = Mcy
-    f0x = -Fn0 * nx0 - Ffu * ny0
-    f0y = -Fn0 * ny0 + Ffu * nx0
-    f1x = -Fn1 * nx1 - Ffl * ny1
-    f1y = -Fn1 * ny1 + Ffl * nx1
-    Qx += f0x + f1x
-    Qy += f0y + f1y
-    Mx += -h0 * f0y - h1 * f1y
-    My += h0 * f0x + h1 * f1x
-    Te_u = Te if ax_at == 0 else 0.0
-    Te_l = Te if ax_at == 1 else 0.0
+    sqx = sqy = smx = smy = s_ff = s_cyl = s_ring = s_damp = s_el = 0.0
+    for k in range(N_ST):
+        h = p[PB_H_K[k]]
+        Fn, Ff = sv[W_FN, k], lam[k]
+        fx = -Fn * sv[W_NX, k] - Ff * sv[W_NY, k]
+        fy = -Fn * sv[W_NY, k] + Ff * sv[W_NX, k]
+        Tr = lam[i_e + 1 + k]
+        bd = y[B_BD_K[k]]
+        rd = sv[W_RD, k]
+        if k == 0:
+            sqx, sqy, smx, smy = fx, fy, -h * fy, h * fx
+            s_ff = Ff
+            s_cyl = -Ff * sv[W_DV, k]
+            s_ring = -Tr * bd
+            s_damp = (Fn - sv[W_FE, k]) * rd
+            s_el = sv[W_FE, k] * rd
+        else:
+            sqx += fx
+            sqy += fy
+            smx -= h * fy
+            smy += h * fx
+            s_ff += Ff
+            s_cyl -= Ff * sv[W_DV, k]
+            s_ring -= Tr * bd
+            s_damp += (Fn - sv[W_FE, k]) * rd
+            s_el += sv[W_FE, k] * rd
+        Te_k = Te if ax_at == k else 0.0
+        dy[B_BE_K[k]] = bd
+        dy[B_BD_K[k]] = (-p[PB_R_I_K[k]] * Ff - Te_k + Tr) / p[PB_J_IR_K[k]]
+        dy[B_AL_K[k]] = sv[W_AD, k]
     dy[B_X0] = y[B_VX0]
     dy[B_Y0] = y[B_VY0]
     dy[B_PX] = wx
     dy[B_PY] = wy
-    dy[B_VX0] = Qx * inv_m
-    dy[B_VY0] = Qy * inv_m
-    dy[B_WX] = (Mx - Jp * Om * wy) / Jd
-    dy[B_WY] = (My + Jp * Om * wx) / Jd
+    dy[B_VX0] = (Fsx + sqx) * inv_m
+    dy[B_VY0] = (Fsy + sqy) * inv_m
+    dy[B_WX] = ((Mcx + smx) - Jp * Om * wy) / Jd
+    dy[B_WY] = ((Mcy + smy) + Jp * Om * wx) / Jd
     dy[B_Z] = vz
     dy[B_VZ] = (-m * p[PB_GRAV] + Fz + Fzr) / m
     dy[B_TH] = Om
-    dy[B_OM] = (R_j * (Ffu + Ffl) + Te) / Jp
-    dy[B_BE] = y[B_BD]
-    dy[B_BD] = (-R_iu * Ffu - Te_u + Tru) / J_u
-    dy[B_BE_L] = y[B_BD_L]
-    dy[B_BD_L] = (-R_il * Ffl - Te_l + Trl) / J_l
-    dy[B_AL] = ad0
-    dy[B_AL_L] = ad1
-    dy[B_ECYL] = -Ffu * dv0 - Ffl * dv1
+    dy[B_OM] = (R_j * s_ff + Te) / Jp
+    dy[B_ECYL] = s_cyl
     dy[B_EAX] = -Fzr * vz
     dy[B_EFACE] = -Te * (Om - bd_a)
-    dy[B_ERING] = -Tru * y[B_BD] - Trl * y[B_BD_L]
-    dy[B_EDAMP] = (Fn0 - Fe0) * rd0 + (Fn1 - Fe1) * rd1 - (Fz - Fz_el) * vz
+    dy[B_ERING] = s_ring
+    dy[B_EDAMP] = s_damp - (Fz - Fz_el) * vz
     dy[B_WU] = Fsx * y[B_VX0] + Fsy * y[B_VY0] + Mcx * wx + Mcy * wy
-    dy[B_WEL] = Fe0 * rd0 + Fe1 * rd1 - Fz_el * vz
+    dy[B_WEL] = s_el - Fz_el * vz
 
-    # ---- observables: the upper AB in model A's slots, the lower in the *_lower slots --------------
-    o[O_FN] = Fn0
-    o[O_FN_EL] = Fe0
-    o[O_FF] = Ffu
+    # ---- observables: station k in its slots (common.layout's *_K) ----------------------------------
+    tc = 0.0
+    in_contact = mode[MB_AC] == 1
+    in_rc_flag = False
+    for k in range(N_ST):
+        active = sv[W_ACTIVE, k] == 1.0
+        o[O_FN_K[k]] = sv[W_FN, k]
+        o[O_FN_EL_K[k]] = sv[W_FE, k]
+        o[O_FF_K[k]] = lam[k]
+        o[O_TR_K[k]] = lam[i_e + 1 + k]
+        o[O_TIE_K[k]] = sv[W_TR, k]
+        o[O_DR_K[k]] = max(sv[W_R, k] - p[PB_CLEAR_K[k]], 0.0) if active else 0.0
+        o[O_DV_K[k]] = sv[W_DV, k]
+        o[O_R_K[k]] = sv[W_R, k]
+        o[O_AD_K[k]] = sv[W_AD, k]
+        o[O_QMAX_K[k]] = sv[W_Q, k]
+        o[O_KR_K[k]] = sv[W_KR, k]
+        o[O_VALID_K[k]] = sv[W_VAL, k]
+        rc = active and mode[MB_RC_K[k]] == 1
+        in_contact = in_contact or rc
+        in_rc_flag = in_rc_flag or rc
     o[O_FZ] = Fz
     o[O_FZR] = Fzr
     o[O_TE] = Te
-    o[O_TR] = Tru
-    o[O_TIE] = Tr0
-    o[O_DR] = max(r0 - p[PB_CLEAR], 0.0)
     o[O_DA] = da_c
-    o[O_DV] = dv0
     o[O_VE] = face_slip_velocity(R_e, Om, bd_a)
-    o[O_R] = r0
-    o[O_AD] = ad0
-    o[O_QMAX] = q0
-    o[O_VALID] = val0
-    o[O_VALID_L] = val1
-    o[O_KR] = kr0
     o[O_KA] = ka
-    o[O_FN_L] = Fn1
-    o[O_FN_EL_L] = Fe1
-    o[O_FF_L] = Ffl
-    o[O_TR_L] = Trl
-    o[O_TIE_L] = Tr1
-    o[O_DR_L] = max(r1 - p[PB_CLEAR_L], 0.0) if lower_on else 0.0
-    o[O_DV_L] = dv1
-    o[O_R_L] = r1
-    o[O_AD_L] = ad1
-    o[O_QMAX_L] = q1
-    o[O_KR_L] = kr1
     # Step cap: the smallest mass/stiffness ratio, each AB with its own effective mass 1/μ_kk.
-    in_contact = mode[MB_RC] == 1 or mode[MB_AC] == 1 or (lower_on and mode[MB_RC_L] == 1)
-    tc = 0.0
     if in_contact:
-        if kr0 > 0.0:
-            tc = 1.0 / (mu_uu * kr0)
-        if kr1 > 0.0:
-            t1 = 1.0 / (mu_ll * kr1)
-            tc = t1 if tc == 0.0 else min(tc, t1)
+        for k in range(N_ST):
+            kr = sv[W_KR, k]
+            if kr > 0.0:
+                h = p[PB_H_K[k]]
+                t_k = 1.0 / (_mobility(inv_m, Jd, h, h) * kr)
+                tc = t_k if tc == 0.0 else min(tc, t_k)
         if ka > 0.0:
             ta = m / ka
             tc = ta if tc == 0.0 else min(tc, ta)
     o[O_TCONTACT] = tc
     o[O_IN_CONTACT] = 1.0 if in_contact else 0.0
-    o[O_IN_RC] = 1.0 if (mode[MB_RC] == 1 or (lower_on and mode[MB_RC_L] == 1)) else 0.0
+    o[O_IN_RC] = 1.0 if in_rc_flag else 0.0
