@@ -20,6 +20,7 @@ from numba import njit
 
 from ...bearing.layout import ROW_SIZE
 from ..common.layout import (
+    N_WORK,
     O_AD_K,
     O_DA,
     O_DR_K,
@@ -135,13 +136,16 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
 
 
 # Scratch rows of ``work`` for the stations' values (one column per station); the stick system
-# uses work[60:100].
+# over λ = (F_f,k …, T_e, T_r,k …) follows them: its matrix, right-hand side, λ and stuck flags.
 (W_NX, W_NY, W_R, W_RD, W_AD, W_DV, W_FN, W_FE, W_KR, W_Q, W_TR, W_TB, W_VAL, W_FZ, W_IN_RC,
  W_ACTIVE) = range(16)
 N_W = 16
+W_STICK = N_W * N_ST
+N_LAMBDA = 2 * N_ST + 1
+assert W_STICK + N_LAMBDA * (N_LAMBDA + 3) <= N_WORK, "model B's scratch exceeds N_WORK"
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float, ax_at: int,
                     Om: float, sv: np.ndarray) -> None:
     """Each station's contact (the one station function of every model) at its AB point, into
@@ -173,7 +177,7 @@ def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float,
         sv[W_ACTIVE, k] = 1.0 if active else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _mobility(inv_m: float, Jd: float, h: float, g: float) -> float:
     """The lateral mobility of AB point h to a force at AB point g: 1/m + h g / J_d."""
     return inv_m + h * g / Jd
@@ -241,14 +245,15 @@ def evaluate_b(
     apy = ((Mcy + smy) + Jp * Om * wx) / Jd
 
     # ---- stick system over λ = (F_f,k …, T_e, T_r,k …) --------------------------------------------
-    n_l = 2 * N_ST + 1
+    n_l = N_LAMBDA
     i_e = N_ST  # the end face's torque; ring torques at N_ST + 1 + k
-    A = work[60 : 60 + n_l * n_l].reshape((n_l, n_l))
-    b = work[85 : 85 + n_l]
-    lam = work[90 : 90 + n_l]
-    stuck = work[95 : 95 + n_l]
+    w0 = W_STICK
+    A = work[w0 : w0 + n_l * n_l].reshape((n_l, n_l))
+    b = work[w0 + n_l * n_l : w0 + n_l * (n_l + 1)]
+    lam = work[w0 + n_l * (n_l + 1) : w0 + n_l * (n_l + 2)]
+    stuck = work[w0 + n_l * (n_l + 2) : w0 + n_l * (n_l + 3)]
     for i in range(n_l * n_l):
-        work[60 + i] = 0.0
+        work[w0 + i] = 0.0
     J_a = p[PB_J_IR_K[ax_at]]
     for k in range(N_ST):
         h = p[PB_H_K[k]]
