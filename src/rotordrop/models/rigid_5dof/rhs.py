@@ -135,46 +135,43 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
     return x, yy, vx, vy
 
 
-# Scratch rows of ``work`` for the stations' values (one column per station); the stick system
-# over λ = (F_f,k …, T_e, T_r,k …) follows them: its matrix, right-hand side, λ and stuck flags.
+# The places of a station's values in the tuple ``_station_value`` returns (a tuple, held in
+# registers: the same values in an array of ``work`` made an evaluation 19 % slower). The stick
+# system over λ = (F_f,k …, T_e, T_r,k …) is in ``work``: its matrix, right-hand side, λ and
+# stuck flags.
 (W_NX, W_NY, W_R, W_RD, W_AD, W_DV, W_FN, W_FE, W_KR, W_Q, W_TR, W_TB, W_VAL, W_FZ, W_IN_RC,
  W_ACTIVE) = range(16)
-N_W = 16
-W_STICK = N_W * N_ST
+W_STICK = 0
 N_LAMBDA = 2 * N_ST + 1
 assert W_STICK + N_LAMBDA * (N_LAMBDA + 3) <= N_WORK, "model B's scratch exceeds N_WORK"
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _station_value(k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float,
+                   ax_at: int, Om: float):
+    """Station k's contact (the one station function of every model) at its AB point at signed
+    height h_k, active unless it is a lower AB switched off: its values at the ``W_*`` places
+    of a tuple. Inlined, so that k is a constant in each station's copy."""
+    active = k == 0 or p[PB_LOWER_ON] == 1.0
+    x, yy, vx, vy = ab_point(y, p[PB_H_K[k]])
+    (nx, ny, r, rdot, _, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el) = station(
+        x, yy, vx, vy, Om, y[B_BD_K[k]], mode[MB_RING_K[k]] == 0, active, da_c, k == ax_at,
+        p[PB_R_J], p[PB_R_I_K[k]], p[PB_CLEAR_K[k]], p[PB_C_D_K[k]], p[PB_CTF_K[k]],
+        p[PB_BREAKAWAY_K[k]], p[PB_PAIR_K[k]] == 1.0, p, PB_ROW + k * ROW_SIZE)
+    in_rc = 1.0 if (active and mode[MB_RC_K[k]] == 1 and Fn > 0.0) else 0.0
+    return (nx, ny, r, rdot, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el, in_rc,
+            1.0 if active else 0.0)
+
+
+assert N_ST == 2  # _station_values lists the stations' calls
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float, ax_at: int,
-                    Om: float, sv: np.ndarray) -> None:
-    """Each station's contact (the one station function of every model) at its AB point, into
-    the columns of ``sv``: AB k at signed height h_k, active unless it is a lower AB switched
-    off."""
-    lower_on = p[PB_LOWER_ON] == 1.0
-    for k in range(N_ST):
-        active = k == 0 or lower_on
-        x, yy, vx, vy = ab_point(y, p[PB_H_K[k]])
-        (nx, ny, r, rdot, _, ad, dv, Fn, fn, kr, q, T_run, T_brk, valid, fz_el) = station(
-            x, yy, vx, vy, Om, y[B_BD_K[k]], mode[MB_RING_K[k]] == 0, active, da_c, k == ax_at,
-            p[PB_R_J], p[PB_R_I_K[k]], p[PB_CLEAR_K[k]], p[PB_C_D_K[k]], p[PB_CTF_K[k]],
-            p[PB_BREAKAWAY_K[k]], p[PB_PAIR_K[k]] == 1.0, p, PB_ROW + k * ROW_SIZE)
-        sv[W_NX, k] = nx
-        sv[W_NY, k] = ny
-        sv[W_R, k] = r
-        sv[W_RD, k] = rdot
-        sv[W_AD, k] = ad
-        sv[W_DV, k] = dv
-        sv[W_FN, k] = Fn
-        sv[W_FE, k] = fn
-        sv[W_KR, k] = kr
-        sv[W_Q, k] = q
-        sv[W_TR, k] = T_run
-        sv[W_TB, k] = T_brk
-        sv[W_VAL, k] = valid
-        sv[W_FZ, k] = fz_el
-        sv[W_IN_RC, k] = 1.0 if (active and mode[MB_RC_K[k]] == 1 and Fn > 0.0) else 0.0
-        sv[W_ACTIVE, k] = 1.0 if active else 0.0
+                    Om: float):
+    """Every station's values, ``sv[k][W_*]``."""
+    return (_station_value(0, y, mode, p, da_c, ax_at, Om),
+            _station_value(1, y, mode, p, da_c, ax_at, Om))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -207,11 +204,10 @@ def evaluate_b(
     wy = y[B_WY]
     da = -(y[B_Z] + p[PB_GAP_A])
     da_c = da if da > 0.0 else 0.0
-    sv = work[0 : N_W * N_ST].reshape((N_W, N_ST))
-    _station_values(y, mode, p, da_c, ax_at, Om, sv)
-    Fz_el = sv[W_FZ, 0]
+    sv = _station_values(y, mode, p, da_c, ax_at, Om)
+    Fz_el = sv[0][W_FZ]
     for k in range(1, N_ST):
-        Fz_el += sv[W_FZ, k]
+        Fz_el += sv[k][W_FZ]
     Fz, ka = sopanen_damped_force(Fz_el, da_c, -vz, p[PB_C_D_K[ax_at]])
     in_axial = mode[MB_AC] == 1 and Fz > 0.0
 
@@ -229,16 +225,16 @@ def evaluate_b(
     Mcy = uc * (ct * p[PB_COS_COUPLE] - st * p[PB_SIN_COUPLE])
     Mcx = -uc * (st * p[PB_COS_COUPLE] + ct * p[PB_SIN_COUPLE])
     h0 = p[PB_H_K[0]]
-    sqx = -sv[W_FN, 0] * sv[W_NX, 0]
-    sqy = -sv[W_FN, 0] * sv[W_NY, 0]
-    smx = h0 * sv[W_FN, 0] * sv[W_NY, 0]
-    smy = -h0 * sv[W_FN, 0] * sv[W_NX, 0]
+    sqx = -sv[0][W_FN] * sv[0][W_NX]
+    sqy = -sv[0][W_FN] * sv[0][W_NY]
+    smx = h0 * sv[0][W_FN] * sv[0][W_NY]
+    smy = -h0 * sv[0][W_FN] * sv[0][W_NX]
     for k in range(1, N_ST):
         h = p[PB_H_K[k]]
-        sqx -= sv[W_FN, k] * sv[W_NX, k]
-        sqy -= sv[W_FN, k] * sv[W_NY, k]
-        smx += h * sv[W_FN, k] * sv[W_NY, k]
-        smy -= h * sv[W_FN, k] * sv[W_NX, k]
+        sqx -= sv[k][W_FN] * sv[k][W_NX]
+        sqy -= sv[k][W_FN] * sv[k][W_NY]
+        smx += h * sv[k][W_FN] * sv[k][W_NY]
+        smy -= h * sv[k][W_FN] * sv[k][W_NX]
     ax0 = (Fsx + sqx) * inv_m
     ay0 = (Fsy + sqy) * inv_m
     apx = ((Mcx + smx) - Jp * Om * wy) / Jd
@@ -259,10 +255,10 @@ def evaluate_b(
         h = p[PB_H_K[k]]
         R_i = p[PB_R_I_K[k]]
         J_k = p[PB_J_IR_K[k]]
-        tx, ty = -sv[W_NY, k], sv[W_NX, k]
+        tx, ty = -sv[k][W_NY], sv[k][W_NX]
         A[k, k] = _mobility(inv_m, Jd, h, h) + R_j * R_j / Jp + R_i * R_i / J_k
         for j in range(k + 1, N_ST):
-            A[k, j] = ((tx * -sv[W_NY, j] + ty * sv[W_NX, j]) * _mobility(inv_m, Jd, h, p[PB_H_K[j]])
+            A[k, j] = ((tx * -sv[j][W_NY] + ty * sv[j][W_NX]) * _mobility(inv_m, Jd, h, p[PB_H_K[j]])
                        + R_j * R_j / Jp)
         A[k, i_e] = R_j / Jp + (R_i / J_k if ax_at == k else 0.0)
         A[k, i_e + 1 + k] = -R_i / J_k
@@ -276,22 +272,22 @@ def evaluate_b(
     face = mode[MB_FACE]
     for k in range(N_ST):
         h = p[PB_H_K[k]]
-        tx, ty = -sv[W_NY, k], sv[W_NX, k]
+        tx, ty = -sv[k][W_NY], sv[k][W_NX]
         # Free tangential rate of the AB point: t·a − ṙ α̇ (the turning of t).
         akx, aky = ax0 + h * apy, ay0 - h * apx
-        free = ((akx * tx + aky * ty - sv[W_RD, k] * sv[W_AD, k])
-                if sv[W_R, k] > 1e-3 * p[PB_CLEAR_K[k]] else 0.0)
-        b[k] = -sv[W_DV, k] / tau - free
+        free = ((akx * tx + aky * ty - sv[k][W_RD] * sv[k][W_AD])
+                if sv[k][W_R] > 1e-3 * p[PB_CLEAR_K[k]] else 0.0)
+        b[k] = -sv[k][W_DV] / tau - free
         b[i_e + 1 + k] = -y[B_BD_K[k]] / tau
-        in_rc = sv[W_IN_RC, k] == 1.0
+        in_rc = sv[k][W_IN_RC] == 1.0
         cyl = mode[MB_CYL_K[k]]
         ring = mode[MB_RING_K[k]]
-        active = sv[W_ACTIVE, k] == 1.0
+        active = sv[k][W_ACTIVE] == 1.0
         stuck[k] = 1.0 if (in_rc and cyl == 0) else 0.0
         stuck[i_e + 1 + k] = 1.0 if (active and ring == 0) else 0.0
-        lam[k] = coulomb_slip_force(p[PB_MU_K[k]], sv[W_FN, k], cyl) if (
+        lam[k] = coulomb_slip_force(p[PB_MU_K[k]], sv[k][W_FN], cyl) if (
             in_rc and cyl != 0) else 0.0
-        lam[i_e + 1 + k] = -sv[W_TR, k] * ring if (active and ring != 0) else 0.0
+        lam[i_e + 1 + k] = -sv[k][W_TR] * ring if (active and ring != 0) else 0.0
     b[i_e] = -(Om - bd_a) / tau
     stuck[i_e] = 1.0 if (in_axial and face == 0) else 0.0
     lam[i_e] = coulomb_slip_force(p[PB_MU_K[ax_at]], Fz * R_e, face) if (
@@ -303,8 +299,8 @@ def evaluate_b(
         solve_stick(A, b, stuck, lam, n_l)
     Te = lam[i_e]
     for k in range(N_ST):
-        o[O_G_CYL_K[k]] = p[PB_MU_S_K[k]] * sv[W_FN, k] * (1.0 + hyst) - abs(lam[k])
-        o[O_G_RING_K[k]] = sv[W_TB, k] * (1.0 + hyst) - abs(lam[i_e + 1 + k])
+        o[O_G_CYL_K[k]] = p[PB_MU_S_K[k]] * sv[k][W_FN] * (1.0 + hyst) - abs(lam[k])
+        o[O_G_RING_K[k]] = sv[k][W_TB] * (1.0 + hyst) - abs(lam[i_e + 1 + k])
     mu_s_a = p[PB_MU_S_K[ax_at]]
     o[O_G_FACE] = mu_s_a * Fz * R_e * (1.0 + hyst) - abs(Te)
 
@@ -312,9 +308,9 @@ def evaluate_b(
     any_rc = False
     N_ax = 0.0
     for k in range(N_ST):
-        in_rc = sv[W_IN_RC, k] == 1.0
+        in_rc = sv[k][W_IN_RC] == 1.0
         any_rc = any_rc or in_rc
-        N_ax += sv[W_FN, k] if in_rc else 0.0
+        N_ax += sv[k][W_FN] if in_rc else 0.0
     axial_active = any_rc and (p[PB_AXIAL_LITERAL] == 1.0 or mode[MB_AC] == 0)
     Fzr = 0.0
     o[O_G_AX] = 1.0
@@ -329,33 +325,33 @@ def evaluate_b(
     sqx = sqy = smx = smy = s_ff = s_cyl = s_ring = s_damp = s_el = 0.0
     for k in range(N_ST):
         h = p[PB_H_K[k]]
-        Fn, Ff = sv[W_FN, k], lam[k]
-        fx = -Fn * sv[W_NX, k] - Ff * sv[W_NY, k]
-        fy = -Fn * sv[W_NY, k] + Ff * sv[W_NX, k]
+        Fn, Ff = sv[k][W_FN], lam[k]
+        fx = -Fn * sv[k][W_NX] - Ff * sv[k][W_NY]
+        fy = -Fn * sv[k][W_NY] + Ff * sv[k][W_NX]
         Tr = lam[i_e + 1 + k]
         bd = y[B_BD_K[k]]
-        rd = sv[W_RD, k]
+        rd = sv[k][W_RD]
         if k == 0:
             sqx, sqy, smx, smy = fx, fy, -h * fy, h * fx
             s_ff = Ff
-            s_cyl = -Ff * sv[W_DV, k]
+            s_cyl = -Ff * sv[k][W_DV]
             s_ring = -Tr * bd
-            s_damp = (Fn - sv[W_FE, k]) * rd
-            s_el = sv[W_FE, k] * rd
+            s_damp = (Fn - sv[k][W_FE]) * rd
+            s_el = sv[k][W_FE] * rd
         else:
             sqx += fx
             sqy += fy
             smx -= h * fy
             smy += h * fx
             s_ff += Ff
-            s_cyl -= Ff * sv[W_DV, k]
+            s_cyl -= Ff * sv[k][W_DV]
             s_ring -= Tr * bd
-            s_damp += (Fn - sv[W_FE, k]) * rd
-            s_el += sv[W_FE, k] * rd
+            s_damp += (Fn - sv[k][W_FE]) * rd
+            s_el += sv[k][W_FE] * rd
         Te_k = Te if ax_at == k else 0.0
         dy[B_BE_K[k]] = bd
         dy[B_BD_K[k]] = (-p[PB_R_I_K[k]] * Ff - Te_k + Tr) / p[PB_J_IR_K[k]]
-        dy[B_AL_K[k]] = sv[W_AD, k]
+        dy[B_AL_K[k]] = sv[k][W_AD]
     dy[B_X0] = y[B_VX0]
     dy[B_Y0] = y[B_VY0]
     dy[B_PX] = wx
@@ -381,19 +377,19 @@ def evaluate_b(
     in_contact = mode[MB_AC] == 1
     in_rc_flag = False
     for k in range(N_ST):
-        active = sv[W_ACTIVE, k] == 1.0
-        o[O_FN_K[k]] = sv[W_FN, k]
-        o[O_FN_EL_K[k]] = sv[W_FE, k]
+        active = sv[k][W_ACTIVE] == 1.0
+        o[O_FN_K[k]] = sv[k][W_FN]
+        o[O_FN_EL_K[k]] = sv[k][W_FE]
         o[O_FF_K[k]] = lam[k]
         o[O_TR_K[k]] = lam[i_e + 1 + k]
-        o[O_TIE_K[k]] = sv[W_TR, k]
-        o[O_DR_K[k]] = max(sv[W_R, k] - p[PB_CLEAR_K[k]], 0.0) if active else 0.0
-        o[O_DV_K[k]] = sv[W_DV, k]
-        o[O_R_K[k]] = sv[W_R, k]
-        o[O_AD_K[k]] = sv[W_AD, k]
-        o[O_QMAX_K[k]] = sv[W_Q, k]
-        o[O_KR_K[k]] = sv[W_KR, k]
-        o[O_VALID_K[k]] = sv[W_VAL, k]
+        o[O_TIE_K[k]] = sv[k][W_TR]
+        o[O_DR_K[k]] = max(sv[k][W_R] - p[PB_CLEAR_K[k]], 0.0) if active else 0.0
+        o[O_DV_K[k]] = sv[k][W_DV]
+        o[O_R_K[k]] = sv[k][W_R]
+        o[O_AD_K[k]] = sv[k][W_AD]
+        o[O_QMAX_K[k]] = sv[k][W_Q]
+        o[O_KR_K[k]] = sv[k][W_KR]
+        o[O_VALID_K[k]] = sv[k][W_VAL]
         rc = active and mode[MB_RC_K[k]] == 1
         in_contact = in_contact or rc
         in_rc_flag = in_rc_flag or rc
@@ -406,7 +402,7 @@ def evaluate_b(
     # Step cap: the smallest mass/stiffness ratio, each AB with its own effective mass 1/μ_kk.
     if in_contact:
         for k in range(N_ST):
-            kr = sv[W_KR, k]
+            kr = sv[k][W_KR]
             if kr > 0.0:
                 h = p[PB_H_K[k]]
                 t_k = 1.0 / (_mobility(inv_m, Jd, h, h) * kr)
