@@ -148,9 +148,15 @@ def chunk_values(cfg: Config, cols: list[Column], ys: np.ndarray, obs: np.ndarra
     for c in cols:
         if c.source in src:
             block = src[c.source]
-            out[c.name] = (np.ascontiguousarray(block[:, list(c.index)], dtype=c.dtype)
-                           if c.station else np.ascontiguousarray(block[:, c.index[0]],
-                                                                  dtype=c.dtype))
+            if c.station:
+                # Column by column (numpy's fancy indexing of a list of columns was a twentieth
+                # of a 20 s run's time).
+                v = np.empty((block.shape[0], len(c.index)), dtype=c.dtype)
+                for k, i in enumerate(c.index):
+                    v[:, k] = block[:, i]
+                out[c.name] = v
+            else:
+                out[c.name] = np.ascontiguousarray(block[:, c.index[0]], dtype=c.dtype)
             continue
         for k in c.index:
             if k not in ab:
