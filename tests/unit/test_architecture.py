@@ -14,7 +14,7 @@ ROOT = Path(rotordrop.__file__).parent
 
 # Lowest first; a module belongs to the first entry that prefixes its name.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_lazy", "_version", "units"),
+    ("_lazy", "_version", "_jit", "units"),
     ("bearing",),
     ("solver",),
     ("config", "casefile", "plausibility", "presets", "schema"),
@@ -88,6 +88,8 @@ def test_no_import_runs_up_the_layers():
 
 
 def test_the_solver_knows_no_model():
+    """The solver imports its own modules and the foundation's (``_jit``), nothing else: no
+    model, no bearing physics, no inputs."""
     for module, target in _imports():
         if module.startswith("solver"):
-            assert target.startswith("solver"), (module, target)
+            assert target.startswith("solver") or _layer(target) == 0, (module, target)

@@ -12,8 +12,8 @@ Each kernel reads a row's constants from ``p[off + R_*]`` (see :mod:`.layout`).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .layout import R_ALPHA0, R_EPS_MODE, R_KN, R_SG, R_Z
 from .sjovall import sjovall_from_u
 

@@ -15,8 +15,9 @@ pieces of the table monotone.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from scipy.integrate import quad
+
+from .._jit import njit
 
 N_TABLE = 4001
 _S_GRID = np.linspace(0.0, 1.0, N_TABLE)

@@ -8,8 +8,8 @@ mm, r/min, mm²/s); the conversion happens here and nowhere else, so callers use
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .layout import R_C0, R_DM, R_F0, R_FY, R_FZ, R_NU, R_P1_MODE, R_X0, R_Y0
 
 RAD_S_TO_RPM = 30.0 / np.pi

@@ -4,8 +4,8 @@ peak of the channel's secondary observable), kept while the run goes."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .layout import (
     CS_COUNT,
     CS_LAST_ROW,

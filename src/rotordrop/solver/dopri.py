@@ -4,8 +4,8 @@ continuous extension (the paper's "RK4(5)", as in MATLAB ``ode45`` and SciPy ``R
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .contract import rhs
 
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error

@@ -5,8 +5,8 @@ agree (the cubic Hermite estimate from the end values and rates, then Brent's mi
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .contract import events, rhs
 from .dopri import dense_state
 from .layout import ST_RHS

@@ -4,8 +4,8 @@ steps around them, so that peaks depend neither on the output rate nor on where 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from .contact_log import log_peak
 from .contract import rhs
 from .dopri import dense_state

@@ -239,9 +239,10 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     work = np.zeros(model.n_work)
     # A start in contact (only with initial_state.allow_initial_contact) is a contact at t = 0.
     fields = [name for name, _, _ in mode_fields(cfg)]
-    for flag, st_n, st_t in (("radial_contact", L.ST_NRC, L.ST_T_RC),
-                             ("axial_contact", L.ST_NAC, L.ST_T_AC),
-                             ("radial_contact_lower", L.ST_NRC_L, L.ST_T_RC_L)):
+    starts = [("axial_contact", L.ST_NAC, L.ST_T_AC)] + [
+        (L.station_slot("radial_contact", k), L.ST_NRC_K[k], L.ST_T_RC_K[k])
+        for k in range(L.MAX_STATIONS)]
+    for flag, st_n, st_t in starts:
         if flag in fields and mode[fields.index(flag)] == 1:
             stats[st_n] += 1.0
             stats[st_t] = 0.0

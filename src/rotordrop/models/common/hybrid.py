@@ -23,9 +23,9 @@ and are bound as its ``apply_event``, ``turn_slip`` and ``settle``.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numba.extending import intrinsic
 
+from ..._jit import njit
 from ...solver.contract import _forward, rhs, takes_model
 from .stick import ZERO_SLIP
 

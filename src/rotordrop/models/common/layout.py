@@ -86,7 +86,7 @@ MODE_FIELDS: tuple[tuple[str, str, str], ...] = (
 N_MODE = len(MODE_FIELDS)
 MD_RC, MD_AC, MD_CYL, MD_FACE, MD_RING, MD_AX = range(N_MODE)
 
-OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
+BASE_OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("normal_force", "N", "radial contact normal force F_n (damped)"),
     ("elastic_normal_force", "N", "radial contact force without damping"),
     ("tangential_friction", "N", "tangential friction force on the rotor along +t"),
@@ -113,80 +113,138 @@ OBS_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("contact_mass_stiffness", "s2", "smallest effective mass / contact stiffness (0: none)"),
     ("in_contact", "1", "1 while any contact flag is set"),
     ("in_radial_contact", "1", "1 while any radial contact flag is set"),
-    # Model B's lower auxiliary bearing (zero in model A):
-    ("normal_force_lower", "N", "lower AB: radial contact normal force (damped)"),
-    ("elastic_normal_force_lower", "N", "lower AB: radial contact force without damping"),
-    ("tangential_friction_lower", "N", "lower AB: tangential friction force on the rotor along +t"),
-    ("ring_torque_lower", "N m", "lower AB: torque of the outer ring on the inner ring"),
-    ("ring_drag_lower", "N m", "lower AB: running ring friction torque c_Tf T"),
-    ("radial_deflection_lower", "m", "lower AB: radial deflection r - c (clipped at 0)"),
-    ("sliding_velocity_lower", "m s-1", "lower AB: rotor-to-ring sliding velocity"),
-    ("eccentricity_lower", "m", "lower AB-plane eccentricity r"),
-    ("whirl_speed_lower", "rad s-1", "lower AB: instantaneous whirl speed"),
-    ("max_ball_load_lower", "N", "lower AB: largest ball load Q_max"),
-    ("radial_stiffness_lower", "N m-1", "lower AB: linearised radial contact stiffness"),
-    ("margin_cylinder_lower", "N", "lower AB: stick margin of the cylinder friction"),
-    ("margin_ring_lower", "N m", "lower AB: stick margin of the ring torque"),
-    ("valid_lower", "1", "lower AB: 1 while its bearing model is within its range"),
 )
+# ---- stations ---------------------------------------------------------------------------------
+# What each auxiliary-bearing station has of its own, by name: the run files give these a
+# ``station`` dimension and the metrics are computed per station from them. The kernels keep the
+# first station in the bare slots of the tables and a later one (model B's lower AB) in slots
+# of its own, generated from the first station's below; ``station_slot`` names them.
+STATION_STATES = ("inner_ring_angle", "inner_ring_speed", "whirl_angle")
+STATION_POINT = ("x", "y")  # the journal's point in the station's plane
+STATION_OBS = ("normal_force", "elastic_normal_force", "tangential_friction", "ring_torque",
+               "ring_drag", "radial_deflection", "sliding_velocity", "eccentricity",
+               "whirl_speed", "max_ball_load", "radial_stiffness", "valid")
+STATION_MODES = ("radial_contact", "cylinder_mode", "ring_mode")
+STATION_STATS = ("n_radial_contacts", "first_radial_contact_s", "first_out_of_validity_s")
+STATION_EVENTS = ("radial_contact", "cylinder_stick_slip", "ring_stick_slip")
+# The kernels' own per-station observables: the run files' and the stick margins.
+KERNEL_STATION_OBS = (*STATION_OBS, "margin_cylinder", "margin_ring")
+MAX_STATIONS = 2
+
+
+def station_slot(name: str, k: int) -> str:
+    """The kernel tables' name of station ``k``'s quantity ``name`` (a state, observable, mode,
+    peak channel, event or statistic named for the first station)."""
+    if not 0 <= k < MAX_STATIONS:
+        raise ValueError(f"station index {k}: the kernels hold {MAX_STATIONS} stations")
+    if k == 0:
+        return name
+    for suffix in ("_peak", "_s"):
+        if name.endswith(suffix):
+            return f"{name[: -len(suffix)]}_lower{suffix}"
+    return f"{name}_lower"
+
+
+def later_stations(fields: tuple, names: tuple[str, ...]) -> tuple:
+    """The table entries of the stations after the first: for each, a copy of the first
+    station's entries named in ``names`` (in ``names`` order), under its own names."""
+    by_name = {f[0]: f for f in fields}
+    out = []
+    for k in range(1, MAX_STATIONS):
+        for name in names:
+            f = by_name[name]
+            out.append((station_slot(name, k), *f[1:-1], f"station {k}: {f[-1]}"))
+    return tuple(out)
+
+
+def per_station(index: dict[str, int], name: str) -> tuple[int, ...]:
+    """The indices of ``name`` for station 0, 1, … in a table's ``index``."""
+    return tuple(index[station_slot(name, k)] for k in range(MAX_STATIONS))
+
+
+OBS_FIELDS = BASE_OBS_FIELDS + later_stations(BASE_OBS_FIELDS, KERNEL_STATION_OBS)
 N_OBS = len(OBS_FIELDS)
+OBS_INDEX = {name: i for i, (name, _, _) in enumerate(OBS_FIELDS)}
 (
     O_FN, O_FN_EL, O_FF, O_FZ, O_FZR, O_TE, O_TR, O_TIE, O_DR, O_DA, O_DV, O_VE, O_R, O_AD,
     O_QMAX, O_VALID, O_KR, O_KA, O_G_CYL, O_G_FACE, O_G_RING, O_G_AX,
     O_TCONTACT, O_IN_CONTACT, O_IN_RC,
-    O_FN_L, O_FN_EL_L, O_FF_L, O_TR_L, O_TIE_L, O_DR_L, O_DV_L, O_R_L, O_AD_L, O_QMAX_L, O_KR_L,
-    O_G_CYL_L, O_G_RING_L, O_VALID_L,
-) = range(N_OBS)
+) = range(len(BASE_OBS_FIELDS))
+# Station k's observables.
+O_FN_K = per_station(OBS_INDEX, "normal_force")
+O_FN_EL_K = per_station(OBS_INDEX, "elastic_normal_force")
+O_FF_K = per_station(OBS_INDEX, "tangential_friction")
+O_TR_K = per_station(OBS_INDEX, "ring_torque")
+O_TIE_K = per_station(OBS_INDEX, "ring_drag")
+O_DR_K = per_station(OBS_INDEX, "radial_deflection")
+O_DV_K = per_station(OBS_INDEX, "sliding_velocity")
+O_R_K = per_station(OBS_INDEX, "eccentricity")
+O_AD_K = per_station(OBS_INDEX, "whirl_speed")
+O_QMAX_K = per_station(OBS_INDEX, "max_ball_load")
+O_KR_K = per_station(OBS_INDEX, "radial_stiffness")
+O_G_CYL_K = per_station(OBS_INDEX, "margin_cylinder")
+O_G_RING_K = per_station(OBS_INDEX, "margin_ring")
+O_VALID_K = per_station(OBS_INDEX, "valid")
 # Observables that are bookkeeping for the integrator, not run-file variables.
 INTERNAL_OBS = frozenset({"in_contact", "in_radial_contact", "contact_mass_stiffness"})
-LOWER_OBS = frozenset(name for name, _, _ in OBS_FIELDS if name.endswith("_lower"))
 
 # Peak-hold channels: the maximum of |obs| between output samples, located on the dense output
 # of every accepted step (the integrator's peak search), so that windowed maxima depend neither
-# on the output rate nor on where the steps happen to end.
-PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX, O_DA, O_FN_L, O_FF_L, O_DR_L, O_QMAX_L)
+# on the output rate nor on where the steps happen to end. The first station's and the end
+# face's, then each later station's.
+PEAK_OBS = (O_FN, O_FF, O_FZ, O_DR, O_QMAX, O_DA, *(
+    i for k in range(1, MAX_STATIONS) for i in (O_FN_K[k], O_FF_K[k], O_DR_K[k], O_QMAX_K[k])))
 PEAK_FIELDS: tuple[tuple[str, str, str], ...] = tuple(
     (f"{OBS_FIELDS[i][0]}_peak", OBS_FIELDS[i][1], f"peak of |{OBS_FIELDS[i][0]}| since the last sample")
     for i in PEAK_OBS
 )
 N_PEAK = len(PEAK_OBS)
 
-# Events of every model share one index space; a model leaves the ones it lacks at +1.
-N_EVENT = 9
-EV_RADIAL, EV_AXIAL, EV_CYL, EV_FACE, EV_RING, EV_AX, EV_RADIAL_L, EV_CYL_L, EV_RING_L = range(N_EVENT)
-N_EVENT_A = 6
+# Events of every model share one index space; a model leaves the ones it lacks at +1. Model
+# A's six, then each later station's radial contact and stick/slip events.
+BASE_EVENT_NAMES = ("radial_contact", "axial_contact", "cylinder_stick_slip", "face_stick_slip",
+                    "ring_stick_slip", "axial_stick_slip")
+EVENT_NAMES = BASE_EVENT_NAMES + tuple(
+    station_slot(name, k) for k in range(1, MAX_STATIONS) for name in STATION_EVENTS)
+N_EVENT = len(EVENT_NAMES)
+N_EVENT_A = len(BASE_EVENT_NAMES)
+EVENT_INDEX = {name: i for i, name in enumerate(EVENT_NAMES)}
+EV_RADIAL, EV_AXIAL, EV_CYL, EV_FACE, EV_RING, EV_AX = range(N_EVENT_A)
+EV_RADIAL_K = per_station(EVENT_INDEX, "radial_contact")
+EV_CYL_K = per_station(EVENT_INDEX, "cylinder_stick_slip")
+EV_RING_K = per_station(EVENT_INDEX, "ring_stick_slip")
 # The events whose function is a signed penetration (contact on/off): they are armed at g = 0,
 # checked for a grazing double crossing inside a step, and repaired from the geometry.
-CONTACT_EVENTS = (EV_RADIAL, EV_AXIAL, EV_RADIAL_L)
-EVENT_NAMES = ("radial_contact", "axial_contact", "cylinder_stick_slip", "face_stick_slip",
-               "ring_stick_slip", "axial_stick_slip", "radial_contact_lower",
-               "cylinder_stick_slip_lower", "ring_stick_slip_lower")
+CONTACT_EVENTS = (EV_RADIAL, EV_AXIAL, *EV_RADIAL_K[1:])
 
 # The touchdown models' statistics follow the solver's (contact onsets and first times, and
 # the first time out of each bearing model's range, which the integrator records through the
 # wiring's validity pairs).
-MODEL_STAT_FIELDS: tuple[tuple[str, str], ...] = (
+BASE_MODEL_STAT_FIELDS: tuple[tuple[str, str], ...] = (
     ("n_radial_contacts", "radial contact onsets"),
     ("n_axial_contacts", "end-face contact onsets"),
     ("first_radial_contact_s", "time of the first radial contact"),
     ("first_axial_contact_s", "time of the first end-face contact"),
-    ("n_radial_contacts_lower", "lower AB: radial contact onsets (model B)"),
-    ("first_radial_contact_lower_s", "lower AB: time of the first radial contact (model B)"),
-    ("first_out_of_validity_s", "first step end outside the bearing model's range (AB / upper AB)"),
-    ("first_out_of_validity_lower_s", "lower AB: first step end outside its model's range"),
+    ("first_out_of_validity_s", "first step end outside the bearing model's range"),
 )
+MODEL_STAT_FIELDS = BASE_MODEL_STAT_FIELDS + later_stations(BASE_MODEL_STAT_FIELDS,
+                                                            STATION_STATS)
 STAT_FIELDS: tuple[tuple[str, str], ...] = SOLVER_STAT_FIELDS + MODEL_STAT_FIELDS
 N_STAT = len(STAT_FIELDS)
-(
-    ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_NRC_L, ST_T_RC_L, ST_T_INV, ST_T_INV_L,
-) = range(N_SOLVER_STAT, N_STAT)
+STAT_INDEX = {name: i for i, (name, _) in enumerate(STAT_FIELDS)}
+ST_NRC, ST_NAC, ST_T_RC, ST_T_AC, ST_T_INV = range(N_SOLVER_STAT, N_SOLVER_STAT + 5)
+ST_NRC_K = per_station(STAT_INDEX, "n_radial_contacts")
+ST_T_RC_K = per_station(STAT_INDEX, "first_radial_contact_s")
+ST_T_INV_K = per_station(STAT_INDEX, "first_out_of_validity_s")
 
 N_WORK = 128  # scratch space of the right-hand sides (stick systems, per-bearing data)
 
-# The contact log: one row per contact (radial, end face, lower radial) with its onset, end and
-# peaks, located on the dense output like the peak-hold channels, so that a run at a low
-# output rate still knows every impact.
-CONTACT_CHANNELS = ("radial", "axial", "radial_lower")
+# The contact log: one row per contact (a station's radial contact, the end face) with its
+# onset, end and peaks, located on the dense output like the peak-hold channels, so that a run
+# at a low output rate still knows every impact. Channels: the first station's radial contact,
+# the end face, then each later station's radial contact.
+CONTACT_CHANNELS = ("radial", "axial", *(
+    station_slot("radial", k) for k in range(1, MAX_STATIONS)))
 N_CHANNEL = len(CONTACT_CHANNELS)
 LOG_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("contact_channel", "1", "0: radial (upper AB), 1: end face, 2: radial (lower AB)"),
@@ -199,43 +257,16 @@ LOG_FIELDS: tuple[tuple[str, str, str], ...] = (
 assert len(LOG_FIELDS) == N_LOG  # the solver's log columns, named here
 LOG_ROOM = log_room(N_CHANNEL)
 # The contact force of each channel, and its ball load, among the peak channels.
-CHANNEL_FORCE_OBS = (O_FN, O_FZ, O_FN_L)
-CHANNEL_BALL_OBS = (O_QMAX, O_QMAX, O_QMAX_L)
+CHANNEL_FORCE_OBS = (O_FN, O_FZ, *O_FN_K[1:])
+CHANNEL_BALL_OBS = (O_QMAX, O_QMAX, *O_QMAX_K[1:])
 # The onset counter of each channel: a contact that opens and closes within one step (an event
 # then a repair) leaves the flag as it was, but not the counter, and is logged from it.
-CHANNEL_ONSET_STAT = (ST_NRC, ST_NAC, ST_NRC_L)
+CHANNEL_ONSET_STAT = (ST_NRC, ST_NAC, *ST_NRC_K[1:])
 
-# ---- stations ---------------------------------------------------------------------------------
-# What each auxiliary-bearing station has of its own, by name: the run files give these a
-# ``station`` dimension and the metrics are computed per station from them. The kernels keep the
-# first station in the bare slots and model B's second (its lower AB) in the ``*_lower`` slots;
-# ``station_slot`` is the one place that knows it.
-STATION_STATES = ("inner_ring_angle", "inner_ring_speed", "whirl_angle")
-STATION_POINT = ("x", "y")  # the journal's point in the station's plane
-STATION_OBS = ("normal_force", "elastic_normal_force", "tangential_friction", "ring_torque",
-               "ring_drag", "radial_deflection", "sliding_velocity", "eccentricity",
-               "whirl_speed", "max_ball_load", "radial_stiffness", "valid")
-STATION_MODES = ("radial_contact", "cylinder_mode", "ring_mode")
 STATION_PEAKS = tuple(f"{OBS_FIELDS[i][0]}_peak" for i in PEAK_OBS
                       if OBS_FIELDS[i][0] in STATION_OBS)
-STATION_STATS = ("n_radial_contacts", "first_radial_contact_s", "first_out_of_validity_s")
-MAX_STATIONS = 2
 
 
-def station_slot(name: str, k: int) -> str:
-    """The kernel tables' name of station ``k``'s quantity ``name`` (a state, observable, mode,
-    peak channel or statistic named for the first station)."""
-    if not 0 <= k < MAX_STATIONS:
-        raise ValueError(f"station index {k}: the kernels hold {MAX_STATIONS} stations")
-    if k == 0:
-        return name
-    for suffix in ("_peak", "_s"):
-        if name.endswith(suffix):
-            return f"{name[: -len(suffix)]}_lower{suffix}"
-    return f"{name}_lower"
-
-
-STAT_INDEX = {name: i for i, (name, _) in enumerate(STAT_FIELDS)}
 # The statistics that hold the time something first happened (-1 until it does).
 FIRST_TIME_STATS = tuple(i for name, i in STAT_INDEX.items()
                          if name.startswith("first_") and name.endswith("_s"))
@@ -245,24 +276,3 @@ def station_stat(name: str, k: int) -> int:
     """The statistics table's index of station ``k``'s statistic ``name``."""
     return STAT_INDEX[station_slot(name, k)]
 
-
-# Station k's observables, events and statistics (model B's second station in the *_lower slots).
-O_FN_K = (O_FN, O_FN_L)
-O_FN_EL_K = (O_FN_EL, O_FN_EL_L)
-O_FF_K = (O_FF, O_FF_L)
-O_TR_K = (O_TR, O_TR_L)
-O_TIE_K = (O_TIE, O_TIE_L)
-O_DR_K = (O_DR, O_DR_L)
-O_DV_K = (O_DV, O_DV_L)
-O_R_K = (O_R, O_R_L)
-O_AD_K = (O_AD, O_AD_L)
-O_QMAX_K = (O_QMAX, O_QMAX_L)
-O_KR_K = (O_KR, O_KR_L)
-O_G_CYL_K = (O_G_CYL, O_G_CYL_L)
-O_G_RING_K = (O_G_RING, O_G_RING_L)
-O_VALID_K = (O_VALID, O_VALID_L)
-EV_RADIAL_K = (EV_RADIAL, EV_RADIAL_L)
-EV_CYL_K = (EV_CYL, EV_CYL_L)
-EV_RING_K = (EV_RING, EV_RING_L)
-ST_NRC_K = (ST_NRC, ST_NRC_L)
-ST_T_RC_K = (ST_T_RC, ST_T_RC_L)

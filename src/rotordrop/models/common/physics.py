@@ -7,8 +7,8 @@ right-hand side, the tests and the post-processing all call them.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ...bearing.torque import load_torque_Nm, viscous_torque_Nm
 
 

@@ -12,8 +12,8 @@ the bearing model is within its range of validity.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ...bearing.layout import R_Q_LIMIT, R_SG_LIMIT
 from ...bearing.loads import pair_forces, row_forces_sjovall
 from .physics import polar_kinematics, ring_friction_torque, sliding_velocity, sopanen_damped_force

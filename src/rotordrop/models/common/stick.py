@@ -8,7 +8,8 @@ matrix A = J M⁻¹ Jᵀ. Only the stuck entries are unknown; the slipping ones 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from ..._jit import njit
 
 ZERO_SLIP = 1e-6  # a slip velocity below this (m/s, rad/s) is zero for choosing a direction
 

@@ -4,8 +4,8 @@ integrator runs, and the worked example of ``docs/architecture.md``."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ...solver.contract import ModelTag, bind, wiring
 from ...solver.layout import N_SOLVER_STAT
 from .. import ModelSpec

@@ -11,8 +11,7 @@ on/off (±(r − δ)), the sliding velocity reaching zero (the friction turns).
 
 from __future__ import annotations
 
-from numba import njit
-
+from ..._jit import njit
 from ..common.physics import (
     coulomb_slip_force,
     polar_kinematics,

@@ -15,7 +15,7 @@ WIRING = wiring(
     contact_events=L.CONTACT_EVENTS,
     channels=((L.MD_RC, L.O_FN, L.O_QMAX, L.ST_NRC),
               (L.MD_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
-              (-1, L.O_FN_L, L.O_QMAX_L, L.ST_NRC_L)),
+              (-1, L.O_FN_K[1], L.O_QMAX_K[1], L.ST_NRC_K[1])),
     validity=((L.O_VALID, L.ST_T_INV),),
 )
 TAG = ModelTag("rigid_3dof")

@@ -18,8 +18,8 @@ released interface (slip velocity still ≈ 0) from re-triggering at once.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ..common.hybrid import contact_table
 from ..common.layout import (
     EV_AX,

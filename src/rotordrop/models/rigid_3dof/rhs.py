@@ -12,8 +12,8 @@ solved here in closed form by Gaussian elimination on at most three unknowns.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ..common.layout import (
     MD_AC,
     MD_AX,
@@ -45,7 +45,7 @@ from ..common.layout import (
     O_TIE,
     O_TR,
     O_VALID,
-    O_VALID_L,
+    O_VALID_K,
     O_VE,
     P_AXIAL_LITERAL,
     P_BREAKAWAY,
@@ -247,7 +247,8 @@ def evaluate(
     o[O_AD] = alpha_dot
     o[O_QMAX] = qmax
     o[O_VALID] = valid
-    o[O_VALID_L] = 1.0
+    for k in range(1, len(O_VALID_K)):  # the later stations' slots (model B's): in range
+        o[O_VALID_K[k]] = 1.0
     o[O_KR] = kr
     o[O_KA] = ka
     # Step cap of the integrator: a fraction of the local contact period (model.md §8.1).

@@ -16,8 +16,9 @@ WIRING = wiring(
     contact_events=L.CONTACT_EVENTS,
     channels=((LB.MB_RC, L.O_FN, L.O_QMAX, L.ST_NRC),
               (LB.MB_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
-              (LB.MB_RC_L, L.O_FN_L, L.O_QMAX_L, L.ST_NRC_L)),
-    validity=((L.O_VALID, L.ST_T_INV), (L.O_VALID_L, L.ST_T_INV_L)),
+              *((LB.MB_RC_K[k], L.O_FN_K[k], L.O_QMAX_K[k], L.ST_NRC_K[k])
+                for k in range(1, LB.N_ST))),
+    validity=tuple((L.O_VALID_K[k], L.ST_T_INV_K[k]) for k in range(LB.N_ST)),
 )
 TAG = ModelTag("rigid_5dof")
 bind(TAG, WIRING, rhs=evaluate_b, events=event_values_b, event_rates=contact_event_rates_b,

@@ -10,8 +10,8 @@ active), so the two ABs share every rule, with model A's.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ..common.hybrid import contact_table
 from ..common.layout import (
     EV_AX,

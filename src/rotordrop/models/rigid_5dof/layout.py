@@ -6,12 +6,19 @@ accumulators (sums over both bearings). The AB points sit at signed heights h ab
 of mass (upper +l_u, lower −l_l): x_k = x0 + h_k ψy, y_k = y0 − h_k ψx (model.md Eq. 1.1).
 
 Observables and events share model A's index space (the upper AB in A's slots, the lower AB in
-the ``*_lower`` slots), so the integrator, the peak channels and the run files need no branch.
+the later station's slots of ``common.layout``), so the integrator, the peak channels and the
+run files need no branch. Each station's entries are written once, for the first station; the
+later station's are generated (``common.layout.later_stations``), and ``*_K`` gives station
+k's index.
 """
 
 from __future__ import annotations
 
-STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
+from ..common.layout import later_stations, per_station
+
+N_ST = 2  # stations: the upper AB, the lower AB
+
+_RIGID_STATE = (
     ("x0", "m", "centre-of-mass position, x"),
     ("y0", "m", "centre-of-mass position, y"),
     ("tilt_x", "rad", "tilt psi_x about x"),
@@ -24,12 +31,13 @@ STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("vz", "m s-1", "axial velocity"),
     ("spin_angle", "rad", "rotor spin angle theta"),
     ("spin_speed", "rad s-1", "rotor spin speed Omega"),
-    ("inner_ring_angle", "rad", "upper AB inner-ring angle beta"),
-    ("inner_ring_speed", "rad s-1", "upper AB inner-ring speed beta_dot"),
-    ("inner_ring_angle_lower", "rad", "lower AB inner-ring angle"),
-    ("inner_ring_speed_lower", "rad s-1", "lower AB inner-ring speed"),
-    ("whirl_angle", "rad", "upper AB: unwrapped whirl (revolution) angle alpha"),
-    ("whirl_angle_lower", "rad", "lower AB: unwrapped whirl angle"),
+)
+_RING_STATE = (
+    ("inner_ring_angle", "rad", "inner-ring angle beta"),
+    ("inner_ring_speed", "rad s-1", "inner-ring speed beta_dot"),
+)
+_WHIRL_STATE = (("whirl_angle", "rad", "unwrapped whirl (revolution) angle alpha"),)
+_ENERGY_STATE = (
     ("energy_cylinder_friction", "J", "energy dissipated by tangential cylinder friction"),
     ("energy_axial_friction", "J", "energy dissipated by axial cylinder friction"),
     ("energy_face_friction", "J", "energy dissipated by end-face friction"),
@@ -38,28 +46,30 @@ STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("work_unbalance", "J", "work done on the rotor by the unbalance"),
     ("work_contact_elastic", "J", "work of the elastic contact forces (energy stored in the ABs)"),
 )
+# The order is the error norm's: the rigid body, every inner ring, then the quadratures.
+STATE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
+    _RIGID_STATE + _RING_STATE + later_stations(_RING_STATE, ("inner_ring_angle",
+                                                              "inner_ring_speed"))
+    + _WHIRL_STATE + later_stations(_WHIRL_STATE, ("whirl_angle",)) + _ENERGY_STATE)
 N_STATE_B = len(STATE_FIELDS_B)
-N_ERR_B = 16  # x0 … inner_ring_speed_lower are error-controlled; the rest are quadratures
-(
-    B_X0, B_Y0, B_PX, B_PY, B_VX0, B_VY0, B_WX, B_WY, B_Z, B_VZ, B_TH, B_OM, B_BE, B_BD,
-    B_BE_L, B_BD_L, B_AL, B_AL_L, B_ECYL, B_EAX, B_EFACE, B_ERING, B_EDAMP, B_WU, B_WEL,
-) = range(N_STATE_B)
+N_ERR_B = len(_RIGID_STATE) + N_ST * len(_RING_STATE)  # the whirl angles on are quadratures
+_STATE = {name: i for i, (name, _, _) in enumerate(STATE_FIELDS_B)}
+(B_X0, B_Y0, B_PX, B_PY, B_VX0, B_VY0, B_WX, B_WY, B_Z, B_VZ, B_TH, B_OM) = range(len(_RIGID_STATE))
+B_BE_K = per_station(_STATE, "inner_ring_angle")
+B_BD_K = per_station(_STATE, "inner_ring_speed")
+B_AL_K = per_station(_STATE, "whirl_angle")
+(B_ECYL, B_EAX, B_EFACE, B_ERING, B_EDAMP, B_WU, B_WEL) = (
+    _STATE[name] for name, _, _ in _ENERGY_STATE)
 
-PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
+_RIGID_PARAMS = (
     ("MASS", "kg", "rotor mass m"),
     ("JD", "kg m2", "transverse inertia J_d about the centre of mass"),
     ("JP", "kg m2", "polar inertia J_p"),
-    ("H_U", "m", "signed height of the upper AB above the centre of mass (+l_u)"),
-    ("H_L", "m", "signed height of the lower AB (−l_l)"),
     ("LOWER_ON", "1", "1: the lower AB exists"),
     ("COM_FIXED", "1", "1: the centre of mass is held laterally (constraint option)"),
     ("AXIAL_AT", "1", "0: the end-face contact is at the upper AB, 1: at the lower"),
     ("R_J", "m", "journal radius d_R / 2"),
-    ("R_I", "m", "upper AB inner-ring bore radius"),
-    ("R_I_L", "m", "lower AB inner-ring bore radius"),
     ("R_E", "m", "end-face friction radius R_e"),
-    ("CLEAR", "m", "upper AB radial clearance"),
-    ("CLEAR_L", "m", "lower AB radial clearance"),
     ("GAP_A", "m", "axial gap g_a"),
     ("E_STATIC", "kg m", "static unbalance m e at the centre of mass"),
     ("COS_STATIC", "1", "cosine of the static unbalance's phase"),
@@ -68,66 +78,58 @@ PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
     ("COS_COUPLE", "1", "cosine of the couple unbalance's phase"),
     ("SIN_COUPLE", "1", "sine of the couple unbalance's phase"),
     ("GRAV", "m s-2", "gravity g"),
-    ("MU", "1", "upper AB kinetic friction coefficient (also the axial cylinder friction)"),
-    ("MU_S", "1", "upper AB static friction coefficient"),
-    ("MU_L", "1", "lower AB kinetic friction coefficient"),
-    ("MU_S_L", "1", "lower AB static friction coefficient"),
-    ("C_D", "s", "upper AB Sopanen damping factor"),
-    ("C_D_L", "s", "lower AB Sopanen damping factor"),
-    ("CTF", "1", "upper AB friction torque coefficient"),
-    ("CTF_L", "1", "lower AB friction torque coefficient"),
-    ("J_IR", "kg m2", "upper AB effective inner-ring inertia"),
-    ("J_IR_L", "kg m2", "lower AB effective inner-ring inertia"),
-    ("BREAKAWAY", "1", "upper AB starting-torque factor"),
-    ("BREAKAWAY_L", "1", "lower AB starting-torque factor"),
     ("AXIAL_LITERAL", "1", "1: axial cylinder friction also during end-face contact"),
-    ("PAIR", "1", "upper AB: 1 duplex pair, 0 single row"),
-    ("PAIR_L", "1", "lower AB: 1 duplex pair, 0 single row"),
     ("HYST", "1", "stick-leaving hysteresis on the friction bound"),
     ("TAU_B", "s", "Baumgarte time of the stick drift correction"),
 )
-N_PARAM_BASE_B = len(PARAM_FIELDS_B)
-(
-    PB_MASS, PB_JD, PB_JP, PB_H_U, PB_H_L, PB_LOWER_ON, PB_COM_FIXED, PB_AXIAL_AT, PB_R_J, PB_R_I,
-    PB_R_I_L, PB_R_E, PB_CLEAR, PB_CLEAR_L, PB_GAP_A, PB_E_STATIC, PB_COS_STATIC, PB_SIN_STATIC,
-    PB_U_COUPLE, PB_COS_COUPLE, PB_SIN_COUPLE, PB_GRAV, PB_MU, PB_MU_S, PB_MU_L, PB_MU_S_L,
-    PB_C_D, PB_C_D_L, PB_CTF, PB_CTF_L,
-    PB_J_IR, PB_J_IR_L, PB_BREAKAWAY, PB_BREAKAWAY_L, PB_AXIAL_LITERAL, PB_PAIR, PB_PAIR_L,
-    PB_HYST, PB_TAU_B,
-) = range(N_PARAM_BASE_B)
-PB_ROW = N_PARAM_BASE_B  # upper AB bearing row block; the lower one follows it
-
-MODE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
-    ("radial_contact", "1", "upper AB radial contact flag"),
-    ("radial_contact_lower", "1", "lower AB radial contact flag"),
-    ("axial_contact", "1", "end-face contact flag"),
-    ("cylinder_mode", "1", "upper AB cylinder friction: -1/+1 slip direction, 0 stick"),
-    ("cylinder_mode_lower", "1", "lower AB cylinder friction: -1/+1 slip direction, 0 stick"),
-    ("face_mode", "1", "end-face friction: -1/+1 slip direction, 0 stick"),
-    ("ring_mode", "1", "upper AB inner-to-outer ring: -1/+1 rotation direction, 0 stick"),
-    ("ring_mode_lower", "1", "lower AB inner-to-outer ring: -1/+1, 0 stick"),
-    ("axial_mode", "1", "axial cylinder friction (both ABs): -1/+1 slip direction, 0 stick"),
+_STATION_PARAMS = (
+    ("H", "m", "signed height of the AB plane above the centre of mass (upper +l_u, lower −l_l)"),
+    ("R_I", "m", "inner-ring bore radius"),
+    ("CLEAR", "m", "radial clearance"),
+    ("MU", "1", "kinetic friction coefficient (the upper AB's also the axial cylinder's)"),
+    ("MU_S", "1", "static friction coefficient"),
+    ("C_D", "s", "Sopanen damping factor"),
+    ("CTF", "1", "friction torque coefficient c_Tf"),
+    ("J_IR", "kg m2", "effective inner-ring inertia"),
+    ("BREAKAWAY", "1", "starting-torque factor"),
+    ("PAIR", "1", "1 duplex pair, 0 single row"),
 )
-N_MODE_B = len(MODE_FIELDS_B)
-MB_RC, MB_RC_L, MB_AC, MB_CYL, MB_CYL_L, MB_FACE, MB_RING, MB_RING_L, MB_AX = range(N_MODE_B)
+_STATION_PARAM_NAMES = tuple(name for name, _, _ in _STATION_PARAMS)
+PARAM_FIELDS_B: tuple[tuple[str, str, str], ...] = (
+    _RIGID_PARAMS + _STATION_PARAMS + later_stations(_STATION_PARAMS, _STATION_PARAM_NAMES))
+N_PARAM_BASE_B = len(PARAM_FIELDS_B)
+_PARAM = {name: i for i, (name, _, _) in enumerate(PARAM_FIELDS_B)}
+(
+    PB_MASS, PB_JD, PB_JP, PB_LOWER_ON, PB_COM_FIXED, PB_AXIAL_AT, PB_R_J, PB_R_E, PB_GAP_A,
+    PB_E_STATIC, PB_COS_STATIC, PB_SIN_STATIC, PB_U_COUPLE, PB_COS_COUPLE, PB_SIN_COUPLE,
+    PB_GRAV, PB_AXIAL_LITERAL, PB_HYST, PB_TAU_B,
+) = range(len(_RIGID_PARAMS))
+PB_H_K = per_station(_PARAM, "H")
+PB_R_I_K = per_station(_PARAM, "R_I")
+PB_CLEAR_K = per_station(_PARAM, "CLEAR")
+PB_MU_K = per_station(_PARAM, "MU")
+PB_MU_S_K = per_station(_PARAM, "MU_S")
+PB_C_D_K = per_station(_PARAM, "C_D")
+PB_CTF_K = per_station(_PARAM, "CTF")
+PB_J_IR_K = per_station(_PARAM, "J_IR")
+PB_BREAKAWAY_K = per_station(_PARAM, "BREAKAWAY")
+PB_PAIR_K = per_station(_PARAM, "PAIR")
+PB_ROW = N_PARAM_BASE_B  # station k's bearing row block at PB_ROW + k ROW_SIZE
 
-# ---- per station ------------------------------------------------------------------------------
-# Station k's entries in the tables above (0: the upper AB, 1: the lower), so that the kernels
-# loop over the stations instead of writing each AB's lines out.
-N_ST = 2
-B_BE_K = (B_BE, B_BE_L)
-B_BD_K = (B_BD, B_BD_L)
-B_AL_K = (B_AL, B_AL_L)
-PB_H_K = (PB_H_U, PB_H_L)
-PB_R_I_K = (PB_R_I, PB_R_I_L)
-PB_CLEAR_K = (PB_CLEAR, PB_CLEAR_L)
-PB_MU_K = (PB_MU, PB_MU_L)
-PB_MU_S_K = (PB_MU_S, PB_MU_S_L)
-PB_C_D_K = (PB_C_D, PB_C_D_L)
-PB_CTF_K = (PB_CTF, PB_CTF_L)
-PB_J_IR_K = (PB_J_IR, PB_J_IR_L)
-PB_BREAKAWAY_K = (PB_BREAKAWAY, PB_BREAKAWAY_L)
-PB_PAIR_K = (PB_PAIR, PB_PAIR_L)
-MB_RC_K = (MB_RC, MB_RC_L)
-MB_CYL_K = (MB_CYL, MB_CYL_L)
-MB_RING_K = (MB_RING, MB_RING_L)
+_RC_MODE = (("radial_contact", "1", "radial contact flag"),)
+_CYL_MODE = (("cylinder_mode", "1", "cylinder friction: -1/+1 slip direction, 0 stick"),)
+_RING_MODE = (("ring_mode", "1", "inner-to-outer ring: -1/+1 rotation direction, 0 stick"),)
+MODE_FIELDS_B: tuple[tuple[str, str, str], ...] = (
+    _RC_MODE + later_stations(_RC_MODE, ("radial_contact",))
+    + (("axial_contact", "1", "end-face contact flag"),)
+    + _CYL_MODE + later_stations(_CYL_MODE, ("cylinder_mode",))
+    + (("face_mode", "1", "end-face friction: -1/+1 slip direction, 0 stick"),)
+    + _RING_MODE + later_stations(_RING_MODE, ("ring_mode",))
+    + (("axial_mode", "1", "axial cylinder friction (both ABs): -1/+1 slip direction, 0 stick"),))
+N_MODE_B = len(MODE_FIELDS_B)
+_MODE = {name: i for i, (name, _, _) in enumerate(MODE_FIELDS_B)}
+MB_RC_K = per_station(_MODE, "radial_contact")
+MB_CYL_K = per_station(_MODE, "cylinder_mode")
+MB_RING_K = per_station(_MODE, "ring_mode")
+MB_AC, MB_FACE, MB_AX = _MODE["axial_contact"], _MODE["face_mode"], _MODE["axial_mode"]
+MB_RC = MB_RC_K[0]

@@ -100,8 +100,8 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
     lever = cfg.rotor.bearing_distance_m
     atol[[LB.B_PX, LB.B_PY]] = sv.atol_position_m / lever
     atol[[LB.B_WX, LB.B_WY]] = sv.atol_velocity_m_s / lever
-    atol[[LB.B_TH, LB.B_BE, LB.B_BE_L]] = sv.atol_angle_rad
-    atol[[LB.B_OM, LB.B_BD, LB.B_BD_L]] = sv.atol_speed_rad_s
+    atol[[LB.B_TH, *LB.B_BE_K]] = sv.atol_angle_rad
+    atol[[LB.B_OM, *LB.B_BD_K]] = sv.atol_speed_rad_s
     return atol
 
 

@@ -16,8 +16,8 @@ AB obeys model A's Eq. 2.2 with M_e = J_d/l².
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..._jit import njit
 from ...bearing.layout import ROW_SIZE
 from ..common.layout import (
     N_WORK,
