@@ -23,12 +23,19 @@ COMPILED_PACKAGES = ("bearing", "solver", "models")
 
 
 def package_stamp(root: Path = _ROOT) -> str:
-    """SHA-256 over the names and bytes of every source file of the compiled packages."""
+    """SHA-256 over the names and bytes of every source file of the compiled packages.
+
+    An install without its sources as files (zipped) gives the version alone: its cache then
+    rests on numba's own per-file stamp, as everywhere outside rotordrop."""
     h = hashlib.sha256()
-    for folder in COMPILED_PACKAGES:
-        for path in sorted((root / folder).rglob("*.py")):
-            h.update(str(path.relative_to(root)).encode())
-            h.update(path.read_bytes())
+    files = [path for folder in COMPILED_PACKAGES for path in sorted((root / folder).rglob("*.py"))]
+    if not files:
+        from ._version import __version__
+
+        return f"no sources as files: rotordrop {__version__}"
+    for path in files:
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
     return h.hexdigest()
 
 

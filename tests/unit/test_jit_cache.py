@@ -34,6 +34,29 @@ def test_the_cache_of_a_kernel_is_stamped_with_the_compiled_packages():
         assert stamp == _jit.package_stamp()
 
 
+def test_every_cached_function_of_the_compiled_packages_is_stamped():
+    """Whichever way a module reached numba's njit, each of its cached functions carries the
+    stamp (the check above reads the text; this one the dispatchers)."""
+    import importlib
+
+    from numba.core.registry import CPUDispatcher
+
+    n = 0
+    for path in ROOT.rglob("*.py"):
+        rel = path.relative_to(ROOT).with_suffix("")
+        if rel.parts[0] not in _jit.COMPILED_PACKAGES:
+            continue
+        name = ".".join(("rotordrop", *(rel.parts[:-1] if rel.name == "__init__" else rel.parts)))
+        module = importlib.import_module(name)
+        for obj in vars(module).values():
+            cached = obj._cache.__class__.__name__ != "NullCache" if isinstance(
+                obj, CPUDispatcher) else False
+            if cached and obj.__module__ == name:
+                assert type(obj._cache._impl._locator).__name__.startswith("RotordropStamped"), obj
+                n += 1
+    assert n > 50
+
+
 def test_the_stamp_changes_with_a_table_and_not_with_other_code(tmp_path):
     copy = tmp_path / "rotordrop"
     shutil.copytree(ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))

@@ -14,9 +14,10 @@ k's index.
 
 from __future__ import annotations
 
-from ..common.layout import later_stations, per_station
+from ..common.layout import MAX_STATIONS, later_stations, per_station
 
 N_ST = 2  # stations: the upper AB, the lower AB
+assert N_ST == MAX_STATIONS  # the shared tables hold as many
 
 _RIGID_STATE = (
     ("x0", "m", "centre-of-mass position, x"),
