@@ -186,3 +186,21 @@ def test_paper_extreme_case_huge_ring_torque_gives_backward_whirl(preset):
     res = simulate(cfg)
     assert res.termination == "backward_whirl"
     assert res.dataset.isel(station=0).whirl_speed.sel(time=slice(0.45, 0.5)).mean() < 0
+
+
+def test_axial_cylinder_friction_law():
+    """model.md §6.3, the one function both models call: nothing while inactive; in stick the
+    force that holds ż (m g − F_z at rest, Baumgarte term otherwise) with its margin to μ_s N;
+    in slip −μ N sgn(ż)."""
+    from rotordrop.models.common.physics import axial_cylinder_friction
+
+    m, g, fz, tau, n, mu, mu_s, hyst = 30.0, 9.81, 100.0, 1e-3, 2000.0, 0.1, 0.12, 0.01
+    assert axial_cylinder_friction(False, 0, m, 0.2, g, fz, tau, n, mu, mu_s, hyst) == (0.0, 1.0)
+    f, margin = axial_cylinder_friction(True, 0, m, 0.0, g, fz, tau, n, mu, mu_s, hyst)
+    assert f == pytest.approx(m * g - fz) and margin == pytest.approx(mu_s * n * 1.01 - abs(f))
+    f, _ = axial_cylinder_friction(True, 0, m, 1e-4, g, fz, tau, n, mu, mu_s, hyst)
+    assert f == pytest.approx(m * g - fz - m * 1e-4 / tau)  # pulls ż back to 0
+    assert axial_cylinder_friction(True, 1, m, 0.2, g, fz, tau, n, mu, mu_s, hyst) == (
+        pytest.approx(-mu * n), 1.0)
+    assert axial_cylinder_friction(True, -1, m, -0.2, g, fz, tau, n, mu, mu_s, hyst)[0] == (
+        pytest.approx(mu * n))

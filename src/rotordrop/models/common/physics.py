@@ -78,6 +78,23 @@ def coulomb_slip_force(mu: float, normal_force: float, slip_direction: float) ->
     return -mu * normal_force * slip_direction
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def axial_cylinder_friction(
+    active: bool, mode: int, mass: float, vz: float, gravity: float, face_force: float,
+    tau: float, normal_force: float, mu: float, mu_s: float, hyst: float,
+) -> tuple[float, float]:
+    """(F_zr, stick margin) of the axial friction at the cylinder (model.md §6.3): the force that
+    holds ż at 0 (Baumgarte-corrected) while stuck, −μ N sgn(ż) while slipping; nothing, and a
+    margin of 1, while it is not active. ``normal_force``: the radial load of every AB in
+    contact."""
+    if not active:
+        return 0.0, 1.0
+    if mode == 0:
+        f = -mass * vz / tau + mass * gravity - face_force
+        return f, mu_s * normal_force * (1.0 + hyst) - abs(f)
+    return coulomb_slip_force(mu, normal_force, mode), 1.0
+
+
 @njit(cache=True, error_model="numpy")
 def ring_friction_torque(
     ctf: float, speed_rad_s: float, FrA: float, FaA: float, FrB: float, FaB: float,

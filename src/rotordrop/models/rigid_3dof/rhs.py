@@ -91,6 +91,7 @@ from ..common.layout import (
     S_Z,
 )
 from ..common.physics import (
+    axial_cylinder_friction,
     coulomb_slip_force,
     face_slip_velocity,
     lateral_acceleration_model_a,
@@ -199,14 +200,8 @@ def evaluate(
 
     # ---- axial friction at the cylinder (model.md §6.3) ---------------------------------------
     axial_active = in_radial and (p[P_AXIAL_LITERAL] == 1.0 or mode[MD_AC] == 0)
-    Fzr = 0.0
-    o[O_G_AX] = 1.0
-    if axial_active:
-        if mode[MD_AX] == 0:
-            Fzr = -m * vz / tau + m * p[P_GRAV] - Fz
-            o[O_G_AX] = mu_s * Fn * (1.0 + hyst) - abs(Fzr)
-        else:
-            Fzr = coulomb_slip_force(mu, Fn, mode[MD_AX])
+    Fzr, o[O_G_AX] = axial_cylinder_friction(axial_active, mode[MD_AX], m, vz, p[P_GRAV], Fz,
+                                             tau, Fn, mu, mu_s, hyst)
 
     # ---- equations of motion (model.md Eq. 2.2, 2.4-2.6, 2.8) ---------------------------------
     Fx = -Fn * nx + Ff * tx + Fux

@@ -48,6 +48,7 @@ from ..common.layout import (
     O_VE,
 )
 from ..common.physics import (
+    axial_cylinder_friction,
     coulomb_slip_force,
     face_slip_velocity,
     sopanen_damped_force,
@@ -312,14 +313,8 @@ def evaluate_b(
         any_rc = any_rc or in_rc
         N_ax += sv[k][W_FN] if in_rc else 0.0
     axial_active = any_rc and (p[PB_AXIAL_LITERAL] == 1.0 or mode[MB_AC] == 0)
-    Fzr = 0.0
-    o[O_G_AX] = 1.0
-    if axial_active:
-        if mode[MB_AX] == 0:
-            Fzr = -m * vz / tau + m * p[PB_GRAV] - Fz
-            o[O_G_AX] = p[PB_MU_S_K[0]] * N_ax * (1.0 + hyst) - abs(Fzr)
-        else:
-            Fzr = coulomb_slip_force(p[PB_MU_K[0]], N_ax, mode[MB_AX])
+    Fzr, o[O_G_AX] = axial_cylinder_friction(axial_active, mode[MB_AX], m, vz, p[PB_GRAV], Fz,
+                                             tau, N_ax, p[PB_MU_K[0]], p[PB_MU_S_K[0]], hyst)
 
     # ---- equations of motion (model.md Eq. 2.3-2.6) ------------------------------------------
     sqx = sqy = smx = smy = s_ff = s_cyl = s_ring = s_damp = s_el = 0.0
