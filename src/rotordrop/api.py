@@ -16,14 +16,9 @@ def simulate(cfg: Config, *, progress: ProgressCallback | bool | None = None,
     run that failed numerically or broke an invariant (energy balance, contact state against
     geometry, dissipation signs, ...).
 
-    ``progress`` is a callable ``(t_now, t_end)`` called ``solver.segments`` times over the run,
-    or ``True`` for a tqdm bar over simulated time. The kernel returns to Python at those points
-    (and at the whirl check) without ending a step there, so neither changes a number.
-
-    Memory stays bounded: the kernel's output buffers are emptied as the run goes, into memory
-    while the planned output is below ``solver.output_in_memory_mb``, else into a NetCDF file
-    that the result's dataset then reads lazily. ``run_file``: write the run file there
-    (atomically, as ``save_result`` does); a large run streams into it directly.
+    ``progress`` and ``run_file`` are those of
+    :func:`rotordrop.touchdown.driver.run_touchdown` (progress points and bounded memory
+    change no number; a large run streams into its run file as it goes).
     """
     from .analysis.summary import analyse_run
     from .touchdown.driver import run_touchdown

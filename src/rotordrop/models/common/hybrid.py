@@ -49,7 +49,6 @@ def contact_table(n_event: int, contacts: dict[int, tuple[int, int, int, int, bo
     return out
 
 
-HOOK_NAMES = ("interface", "tables")
 # A slip velocity opposing the assumed direction by more than this (m/s, rad/s) is turned when
 # the modes are settled.
 OPPOSING_SLIP = 1e-9

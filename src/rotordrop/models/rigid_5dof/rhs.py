@@ -142,9 +142,8 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
 # stuck flags.
 (W_NX, W_NY, W_R, W_RD, W_AD, W_DV, W_FN, W_FE, W_KR, W_Q, W_TR, W_TB, W_VAL, W_FZ, W_IN_RC,
  W_ACTIVE) = range(16)
-W_STICK = 0
 N_LAMBDA = 2 * N_ST + 1
-assert W_STICK + N_LAMBDA * (N_LAMBDA + 3) <= N_WORK, "model B's scratch exceeds N_WORK"
+assert N_LAMBDA * (N_LAMBDA + 3) <= N_WORK, "model B's scratch exceeds N_WORK"
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -244,7 +243,7 @@ def evaluate_b(
     # ---- stick system over λ = (F_f,k …, T_e, T_r,k …) --------------------------------------------
     n_l = N_LAMBDA
     i_e = N_ST  # the end face's torque; ring torques at N_ST + 1 + k
-    w0 = W_STICK
+    w0 = 0  # the stick system's place in work
     A = work[w0 : w0 + n_l * n_l].reshape((n_l, n_l))
     b = work[w0 + n_l * n_l : w0 + n_l * (n_l + 1)]
     lam = work[w0 + n_l * (n_l + 1) : w0 + n_l * (n_l + 2)]
