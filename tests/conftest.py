@@ -11,7 +11,7 @@ def preset():
 
 @pytest.fixture(scope="session")
 def row(preset) -> BallBearing:
-    return preset.auxiliary_bearing.row
+    return preset.machine.stations[0].bearing.row
 
 
 def make_row(**kw) -> BallBearing:

@@ -22,8 +22,9 @@ import numpy as np
 
 from ._version import __version__
 from .analysis.table import summary_row
-from .casefile import ConfigError, _toml_value
-from .config import Config, flatten_dotted
+from .casefile import ConfigError, toml_lines
+from .config import SCHEMA_VERSION, Config
+from .overrides import schema2_key
 from .runfile import atomic_write
 from .sweep import SweepSpec, sweep
 
@@ -89,10 +90,9 @@ def _evaluate(base: Config, params: list[Parameter], targets: list[Target], poin
 
 
 def _get(cfg: Config, key: str) -> Any:
-    node: Any = cfg.model_dump(mode="python")
-    for part in key.split("."):
-        node = node[part]
-    return node
+    from .overrides import config_value
+
+    return config_value(cfg, key)
 
 
 def calibrate(
@@ -171,6 +171,25 @@ def check_targets(cfg: Config, targets: list[Target]) -> None:
         raise ConfigError(bad)
 
 
+def _differences(ref: dict[str, Any], new: dict[str, Any]) -> dict[str, Any]:
+    """What ``new`` sets differently from ``ref`` (schema-2 case dicts), as a case file's
+    content over ``ref``: a station by its name with its different values."""
+    out: dict[str, Any] = {}
+    for k, v in new.items():
+        old = ref.get(k)
+        if k == "parameter_set" or v is None or v == old:
+            continue
+        if isinstance(v, dict) and isinstance(old, dict):
+            if d := _differences(old, v):
+                out[k] = d
+        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, dict) for x in v):
+            by_name = {x.get("name"): x for x in (old or ()) if isinstance(x, dict)}
+            out[k] = [{"name": x["name"], **_differences(by_name.get(x["name"], {}), x)} for x in v]
+        else:
+            out[k] = v
+    return out
+
+
 def write_calibrated_case(result: CalibrationResult, path: str | Path, base_preset: str,
                           targets: list[Target], parameters: list[Parameter], note: str = "") -> Path:
     """The calibrated parameter set as a case file (``load_config`` reads it), with provenance."""
@@ -181,30 +200,17 @@ def write_calibrated_case(result: CalibrationResult, path: str | Path, base_pres
     ]
     for t, m in zip(targets, result.metrics, strict=True):
         lines.append(f"#   {t.metric} = {m:.6g} (target {t.value:g} ± {t.scale:g}) for case {t.case}")
-    lines += ["schema_version = 1", f'preset = "{base_preset}"',
-              f'parameter_set = "{calibrated_set_name(path, base_preset)}"', ""]
+    lines += [f"schema_version = {SCHEMA_VERSION}", f'preset = "{base_preset}"',
+              f'parameter_set = "{calibrated_set_name(path, base_preset)}"']
     # Every value that differs from the base preset: the calibrated ones and the settings of the
     # case the calibration ran on, so that the file reruns exactly that parameter set.
     from .presets import load_preset
 
-    ref = dict(flatten_dotted(load_preset(base_preset).model_dump(mode="python")))
-    diff = {k: v for k, v in flatten_dotted(result.config.model_dump(mode="python"))
-            if k != "parameter_set" and v is not None and ref.get(k) != v}
-    bounds = {p.key: (p.low, p.high) for p in parameters}
-    sections: dict[str, dict[str, Any]] = {}
-    for key, v in diff.items():
-        section, _, leaf = key.rpartition(".")
-        sections.setdefault(section, {})[leaf] = v
-    for section, vals in sections.items():
-        if section:
-            lines.append(f"[{section}]")
-        for leaf, v in vals.items():
-            key = f"{section}.{leaf}" if section else leaf
-            note_ = (f"  # calibrated within [{bounds[key][0]:g}, {bounds[key][1]:g}]"
-                     if key in bounds else "")
-            lines.append(f"{leaf} = {_toml_value(v)}{note_}")
-        lines.append("")
-    text = "\n".join(lines)
+    lines += toml_lines(_differences(load_preset(base_preset).model_dump(mode="python"),
+                                     result.config.model_dump(mode="python")),
+                        notes={schema2_key(result.config, p.key): f"calibrated within "
+                               f"[{p.low:g}, {p.high:g}]" for p in parameters})
+    text = "\n".join(lines) + "\n"
     tomllib.loads(text)  # what is written must read back
     return atomic_write(Path(path), lambda tmp: tmp.write_text(text))
 

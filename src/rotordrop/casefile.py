@@ -10,13 +10,15 @@ compute starts, each naming the dotted key, the value given and what is allowed.
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .config import Config, set_dotted
+from .config import SCHEMA_VERSION, STATION_NAME_PATTERN, Config, flatten_dotted, set_dotted
+from .config_v1 import SCHEMA_VERSION_1, ConfigV1, upgrade
 from .units import UnitError, si_unit_of, to_si
 
 _MISSING = object()
@@ -47,20 +49,116 @@ def _short(text: str, limit: int = 200) -> str:
     return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
+def _classes(ann: Any) -> tuple[list[type[BaseModel]], bool]:
+    """The pydantic models an annotation holds (through Optional, unions and tuples), and
+    whether it is a list of them (the next key part then names an item)."""
+    found: list[type[BaseModel]] = []
+    is_list = False
+
+    def walk(a: Any) -> None:
+        nonlocal is_list
+        if isinstance(a, type) and issubclass(a, BaseModel):
+            found.append(a)
+            return
+        if getattr(a, "__origin__", None) in (tuple, list):
+            is_list = True
+        for x in getattr(a, "__args__", ()):
+            walk(x)
+
+    walk(ann)
+    return found, is_list
+
+
+def _tag_of(model: type[BaseModel]) -> str | None:
+    field = model.model_fields.get("model")
+    args = getattr(field.annotation, "__args__", ()) if field is not None else ()
+    return args[0] if len(args) == 1 and isinstance(args[0], str) else None
+
+
+def _walk(loc: tuple[Any, ...], root: type[BaseModel]) -> tuple[list[type[BaseModel]], bool]:
+    """The pydantic model classes that a location may point into, and whether the next part
+    must name a list item: more than one class inside a union (the machines) until a part
+    names one of them by its tag; a part after a list names an item (a station by name or
+    index)."""
+    models: list[type[BaseModel]] = [root]
+    item_next = False
+    for part in map(str, loc):
+        if item_next:
+            item_next = False
+            continue
+        if len(models) > 1 and (tagged := [m for m in models if _tag_of(m) == part]):
+            models = tagged
+            continue
+        nxt: list[type[BaseModel]] = []
+        for m in models:
+            field = m.model_fields.get(part)
+            if field is not None:
+                found, is_list = _classes(field.annotation)
+                nxt += [c for c in found if c not in nxt]
+                item_next = item_next or is_list
+        if not nxt:
+            return [], False
+        models = nxt
+    return models, item_next
+
+
+def _models_at(loc: tuple[Any, ...], root: type[BaseModel] = Config) -> list[type[BaseModel]]:
+    models, item_next = _walk(loc, root)
+    return [] if item_next else models
+
+
 def _model_at(loc: tuple[Any, ...], root: type[BaseModel] = Config) -> type[BaseModel] | None:
-    """The pydantic model class that the location (without the last part) points into."""
-    model: type[BaseModel] = root
+    """The pydantic model class that the location (without the last part) points into (the
+    first of a union)."""
+    models = _models_at(loc, root)
+    return models[0] if models else None
+
+
+def _fields_at(loc: tuple[Any, ...], root: type[BaseModel]) -> list[str]:
+    names: list[str] = []
+    for m in _models_at(loc, root):
+        names += [n for n in m.model_fields if n not in names]
+    return sorted(names)
+
+
+def key_exists(key: str, root: type[BaseModel] = Config) -> bool:
+    """Whether a dotted key names a field of the schema ``root`` (a list part: any item)."""
+    parts = key.split(".")
+    return parts[-1] in _fields_at(tuple(parts[:-1]), root)
+
+
+def _user_loc(loc: tuple[Any, ...], root: type[BaseModel], data: Any) -> list[str]:
+    """A pydantic error location as the user's dotted key: a union's tag left out, a list item
+    named by its ``name`` where the data gives one."""
+    out: list[str] = []
+    models: list[type[BaseModel]] = [root]
+    node = data
+    item_next = False
     for part in loc:
-        field = model.model_fields.get(str(part))
-        if field is None:
-            return None
-        ann = field.annotation
-        candidates = [ann, *getattr(ann, "__args__", ())]
-        nxt = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
-        if nxt is None:
-            return None
-        model = nxt
-    return model
+        if item_next:
+            item_next = False
+            item = node[part] if isinstance(node, (list, tuple)) and isinstance(part, int) and (
+                part < len(node)) else None
+            name = item.get("name") if isinstance(item, dict) else None
+            # by its name where that is one (a bad name is the error: then by its index)
+            good = isinstance(name, str) and re.fullmatch(STATION_NAME_PATTERN, name)
+            out.append(name if good else str(part))
+            node = item
+            continue
+        if len(models) > 1 and (tagged := [m for m in models if _tag_of(m) == part]):
+            models = tagged
+            continue
+        nxt: list[type[BaseModel]] = []
+        for m in models:
+            field = m.model_fields.get(str(part))
+            if field is not None:
+                found, is_list = _classes(field.annotation)
+                nxt += found
+                item_next = item_next or is_list
+        models = nxt
+        out.append(str(part))
+        node = node.get(part) if isinstance(node, dict) else None
+    return out
 
 
 _BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
@@ -89,23 +187,28 @@ def unknown_key_text(name: str, allowed: list[str]) -> str:
 
 
 def problems_from_validation(exc: ValidationError, prefix: str = "",
-                             root: type[BaseModel] = Config) -> list[tuple[str, Any, str]]:
+                             root: type[BaseModel] = Config,
+                             data: Any = None) -> list[tuple[str, Any, str]]:
     """Rewrite pydantic's errors as (dotted key, value, what is allowed); ``root`` is the model
-    the locations start from."""
+    the locations start from, ``data`` what was validated (to name a station by its name)."""
     out = []
     for err in exc.errors(include_url=False):
-        loc = tuple(str(p) for p in err["loc"])
+        raw = tuple(err["loc"])
+        loc = tuple(_user_loc(raw, root, data))
         key = prefix + ".".join(loc) if loc else prefix.rstrip(".") or "(case)"
         value = err.get("input", _MISSING)
         kind = err["type"]
         msg = err["msg"]
         if kind == "extra_forbidden":
-            parent = _model_at(loc[:-1], root)
-            allowed = sorted(parent.model_fields) if parent is not None else []
-            msg = unknown_key_text(loc[-1] if loc else "", allowed)
+            msg = unknown_key_text(loc[-1] if loc else "", _fields_at(raw[:-1], root))
         elif kind == "missing":
             msg = "required, not given (set it, or start from a preset)"
             value = _MISSING
+        elif kind in ("union_tag_invalid", "union_tag_not_found"):
+            key = f"{key}.{err['ctx']['discriminator'].strip(chr(39))}"
+            value = err["ctx"].get("tag", _MISSING)
+            msg = ("unknown model; allowed: " if kind == "union_tag_invalid" else "required: ") + (
+                "rigid_3dof (or A), rigid_5dof (or B)")
         elif kind in _BOUNDS:
             msg = f"must be {_BOUNDS[kind]} {_limit_text(loc[-1] if loc else '', err['ctx'])}"
         elif kind in ("finite_number",):
@@ -118,6 +221,37 @@ def problems_from_validation(exc: ValidationError, prefix: str = "",
             value = _MISSING
         out.append((key, value, msg))
     return out
+
+
+def case_schema_version(case: dict[str, Any]) -> Any:
+    """The schema a case file's content is written in: its ``schema_version``, else 2 when it
+    has a ``machine`` or ``output`` section, else 1 (every file before schema 2)."""
+    if "schema_version" in case:
+        return case["schema_version"]
+    return SCHEMA_VERSION if ("machine" in case or "output" in case) else SCHEMA_VERSION_1
+
+
+def _finite_problems(data: dict[str, Any]) -> list[tuple[str, Any, str]]:
+    return [(key, value, "must be a finite number (NaN and infinity are not allowed)")
+            for key, value in flatten_dotted(data)
+            if isinstance(value, float) and not math.isfinite(value)]
+
+
+def _validate(model: type[BaseModel], data: dict[str, Any]):
+    if problems := _finite_problems(data):
+        raise ConfigError(problems)
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(problems_from_validation(exc, root=model, data=data)) from None
+
+
+def config_from_data(data: dict[str, Any]) -> Config:
+    """A validated case from complete content in either schema (a run file's or a study's
+    stored case, a preset's parameters): schema 1 is checked in its own keys and upgraded."""
+    if case_schema_version(data) == SCHEMA_VERSION_1:
+        return _validate(Config, upgrade(_validate(ConfigV1, data)))
+    return _validate(Config, data)
 
 
 def read_case_file(path: str | Path) -> dict[str, Any]:
@@ -166,21 +300,34 @@ def _deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def unknown_dotted_key_text(key: str) -> str:
-    """The unknown-key text for a dotted key, at the first part that does not exist."""
+def unknown_dotted_key_text(key: str, root: type[BaseModel] = Config, data: Any = None) -> str:
+    """The unknown-key text for a dotted key, at the first part that does not exist (a list
+    part: no item of that name or index in ``data``)."""
     parts = key.split(".")
-    model: type[BaseModel] | None = Config
+    node = data
     for i, part in enumerate(parts):
-        if model is None or part not in model.model_fields:
-            allowed = sorted(model.model_fields) if model is not None else []
-            where = ".".join(parts[: i + 1])
+        where = ".".join(parts[: i + 1])
+        if _walk(tuple(parts[:i]), root)[1]:
+            items = node if isinstance(node, (list, tuple)) else []
+            names = [str(x.get("name", j)) if isinstance(x, dict) else str(j)
+                     for j, x in enumerate(items)]
+            if part != "*" and part not in names and not (part.isdigit() and int(part) < len(names)):
+                text = (f"no item {part!r} here; the items are {', '.join(names)} (a name, an "
+                        "index or * for all)") if names else "no item of that name here"
+                return text if where == key else f"{where!r}: {text}"
+            node = next((x for j, x in enumerate(items) if part in (names[j], str(j))),
+                        items[0] if items else None)
+            continue
+        allowed = _fields_at(tuple(parts[:i]), root)
+        if part not in allowed:
             text = unknown_key_text(part, allowed)
             return text if where == key else f"{where!r}: {text}"
-        model = _model_at(tuple(parts[: i + 1]))
+        node = node.get(part) if isinstance(node, dict) else None
     return "unknown key"
 
 
-def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> list[tuple[str, Any, str]]:
+def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],
+                    root: type[BaseModel] = Config) -> list[tuple[str, Any, str]]:
     """Set dotted keys in a case tree, values converted to SI (unit strings allowed); the
     problems (unknown key, bad unit) instead of an exception, so all are reported at once."""
     problems = []
@@ -190,7 +337,7 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> list[tup
         except UnitError as exc:
             problems.append((exc.key, exc.value, str(exc).split(": ", 1)[1]))
         except KeyError:
-            problems.append((key, value, unknown_dotted_key_text(key)))
+            problems.append((key, value, unknown_dotted_key_text(key, root, data)))
     return problems
 
 
@@ -233,24 +380,44 @@ def _toml_value(v: Any) -> str:
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
+def toml_lines(data: dict[str, Any], notes: dict[str, str] | None = None) -> list[str]:
+    """A nested case dict as TOML lines: tables, a list of tables (the stations) as an array of
+    tables, unset values (None) as comments; ``notes``: dotted key (a station by its name) →
+    a comment after its value."""
+    notes = notes or {}
+    lines: list[str] = []
+
+    def is_tables(v: Any) -> bool:
+        return isinstance(v, (list, tuple)) and bool(v) and all(isinstance(x, dict) for x in v)
+
+    def table(name: str, key: str, node: dict[str, Any], header: str | None = None) -> None:
+        if header or name:
+            lines.append("")
+            lines.append(header or f"[{name}]")
+        for k, v in node.items():
+            if isinstance(v, dict) or is_tables(v):
+                continue
+            note = f"  # {notes[key + k]}" if key + k in notes else ""
+            lines.append(f"# {k} not set (default)" if v is None else f"{k} = {_toml_value(v)}{note}")
+        for k, v in node.items():
+            sub = f"{name}.{k}" if name else k
+            if isinstance(v, dict):
+                table(sub, f"{key}{k}.", v)
+            elif is_tables(v):
+                for i, item in enumerate(v):
+                    table(sub, f"{key}{k}.{item.get('name', i)}.", item, header=f"[[{sub}]]")
+
+    table("", "", data)
+    return lines
+
+
 def config_to_toml(cfg: Config) -> str:
-    """The complete validated case as TOML (SI values; unset optional values as comments).
+    """The complete validated case as TOML (SI values; unset optional values as comments; the
+    stations as an array of tables).
 
     ``load_config`` of this text gives back an equal ``Config``: floats are written with
     ``repr``, which round-trips exactly.
     """
     lines = [f"# rotordrop case, complete and validated (SI units); parameter set {cfg.parameter_set!r}"]
-
-    def table(name: str, data: dict[str, Any]) -> None:
-        scalars = {k: v for k, v in data.items() if not isinstance(v, dict)}
-        subs = {k: v for k, v in data.items() if isinstance(v, dict)}
-        if name:
-            lines.append("")
-            lines.append(f"[{name}]")
-        for k, v in scalars.items():
-            lines.append(f"# {k} not set (default)" if v is None else f"{k} = {_toml_value(v)}")
-        for k, v in subs.items():
-            table(f"{name}.{k}" if name else k, v)
-
-    table("", cfg.model_dump(mode="python"))
+    lines += toml_lines(cfg.model_dump(mode="python"))
     return "\n".join(lines) + "\n"

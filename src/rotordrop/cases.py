@@ -8,22 +8,39 @@ output plan the run cannot hold); the reading and writing of case files is
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
-
-from pydantic import ValidationError
 
 from .casefile import (
     ConfigError,
     _deep_merge,
+    _validate,
     apply_overrides,
-    problems_from_validation,
+    case_schema_version,
     read_case_file,
     split_study_sections,
 )
-from .config import SCHEMA_VERSION, Config, flatten_dotted
+from .config import SCHEMA_VERSION, Config
+from .config_v1 import SCHEMA_VERSION_1, ConfigV1, downgrade, upgrade
+from .overrides import _split, apply_case_overrides
 from .units import UnitError, convert_tree
+
+
+def _merge_case(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    """``top`` over ``base`` (schema 2): tables merged key by key; a list of stations given
+    in ``top`` is the case's list, each item merged over the base's station of its name."""
+    out = dict(base)
+    for k, v in top.items():
+        old = out.get(k)
+        if isinstance(v, dict) and isinstance(old, dict):
+            out[k] = _merge_case(old, v)
+        elif (isinstance(v, list) and isinstance(old, (list, tuple))
+              and all(isinstance(x, dict) for x in (*v, *old))):
+            by_name = {x.get("name"): x for x in old}
+            out[k] = [_merge_case(by_name.get(x.get("name"), {}), x) for x in v]
+        else:
+            out[k] = v
+    return out
 
 
 def build_config(
@@ -35,22 +52,24 @@ def build_config(
     """Layer preset → case dict → dotted overrides, convert units, validate once.
 
     ``preset`` wins over the case's own ``preset`` key; with neither, the case must be complete.
+    The case may be written in schema 1 or 2 (:func:`case_schema_version`); a schema-1 case is
+    assembled and checked in schema 1 (its messages name its keys), then upgraded. Overrides
+    may use the keys of either schema.
     """
     from .presets import available_presets, load_preset
 
     case = dict(case or {})
-    problems: list[tuple[str, Any, str]] = []
     file_preset = case.pop("preset", None)
     name = preset if preset is not None else file_preset
     if name is not None and not isinstance(name, str):
         raise ConfigError([("preset", name, "must be the name of a preset: "
                             + ", ".join(available_presets()))])
-    version = case.get("schema_version", SCHEMA_VERSION)
-    if version != SCHEMA_VERSION:
+    version = case_schema_version(case)
+    if version not in (SCHEMA_VERSION_1, SCHEMA_VERSION):
         raise ConfigError([("schema_version", version, f"this rotordrop reads schema_version "
-                            f"{SCHEMA_VERSION}")])
+                            f"{SCHEMA_VERSION_1} and {SCHEMA_VERSION}")])
     try:
-        base = load_preset(name).model_dump(mode="python") if name is not None else {}
+        base = load_preset(name) if name is not None else None
     except KeyError:
         raise ConfigError([("preset", name, "no such preset; available: "
                             + ", ".join(available_presets()))]) from None
@@ -58,19 +77,20 @@ def build_config(
         converted = convert_tree(case)
     except UnitError as exc:
         raise ConfigError([(exc.key, exc.value, str(exc).split(": ", 1)[1])]) from None
-    data = _deep_merge(base, converted)
-    problems += apply_overrides(data, overrides or {})
-    if problems:
+    v1, v2 = _split(overrides or {})
+    if version == SCHEMA_VERSION_1:
+        data = _deep_merge(downgrade(base) or {} if base is not None else {}, converted)
+        if problems := apply_overrides(data, v1, ConfigV1):
+            raise ConfigError(problems)
+        v1 = {}
+        data = upgrade(_validate(ConfigV1, data))
+    else:
+        data = _merge_case(base.model_dump(mode="python") if base is not None else {}, converted)
+    if problems := apply_overrides(data, v2, Config):
         raise ConfigError(problems)
-    for key, value in flatten_dotted(data):
-        if isinstance(value, float) and not math.isfinite(value):
-            problems.append((key, value, "must be a finite number (NaN and infinity are not allowed)"))
-    if problems:
-        raise ConfigError(problems)
-    try:
-        cfg = Config.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(problems_from_validation(exc)) from None
+    cfg = _validate(Config, data)
+    if v1:
+        cfg = apply_case_overrides(cfg, v1)
     from .touchdown.pack import initial_contact_problems, output_plan_problems
 
     if problems := initial_contact_problems(cfg) + output_plan_problems(cfg):
@@ -78,11 +98,10 @@ def build_config(
         # output): name the implausible values beside it.
         from .plausibility import implausible_values
 
-        problems += [(f.key, f.value, f.message().split(" is ", 1)[1])
+        problems += [(f.shown or f.key, f.value, f.message().split(" is ", 1)[1])
                      for f in implausible_values(cfg)]
         raise ConfigError(problems)
     return cfg
-
 
 
 def load_config(

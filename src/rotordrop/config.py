@@ -1,80 +1,83 @@
-"""Validated case configuration (pydantic v2): SI floats, unit-suffixed names, frozen.
+"""Validated case configuration (pydantic v2), schema 2: SI floats, unit-suffixed names, frozen.
 
-A case is a tree of small models; every field carries its unit in its name and its allowed
-range in its constraints, so a bad value fails before any compute starts with a message that
-names the dotted key. Choices the paper leaves open (model.md ASSUMPTIONs) are settings here.
+A case is the machine (its model, rotor and auxiliary-bearing stations: one class per model,
+told apart by ``machine.model``), the state at the drop, and the solver, stop, analysis and
+output settings. Every field carries its unit in its name and its allowed range in its
+constraints, so a bad value fails before any compute starts with a message that names the
+dotted key. Choices the paper leaves open (model.md ASSUMPTIONs) are settings here.
+
+Schema-1 cases (one flat tree for both models) are read through :mod:`rotordrop.config_v1`.
 """
 
 from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from .bearing import BallBearing, BearingPair
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+# The registry names of the models a case can name, and the paper's letters for them.
+MODEL_ALIASES = {"A": "rigid_3dof", "B": "rigid_5dof"}
+STATION_NAME_PATTERN = r"^[a-z][a-z0-9_]{0,31}$"
 
 
-class _Section(BaseModel):
+def _strict_bool(cls: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
+    """pydantic would take true as 1 for a number, and 1 or "yes" for a boolean; here a boolean
+    is only ever a boolean (true/false) and a number never one."""
+    ann = cls.model_fields[info.field_name].annotation
+    takes_bool = ann is bool or bool in getattr(ann, "__args__", ())
+    if isinstance(value, bool) and not takes_bool:
+        raise ValueError(f"must be a number, not the boolean {str(value).lower()}")
+    if takes_bool and value is not None and not isinstance(value, bool):
+        raise ValueError("must be true or false")
+    return value
+
+
+class _Frozen(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    @field_validator("*", mode="before")
-    @classmethod
-    def _no_booleans_as_numbers(cls, value: Any, info: ValidationInfo) -> Any:
-        """pydantic would take true as 1 for a number, and 1 or "yes" for a boolean; here a
-        boolean is only ever a boolean (true/false) and a number never one."""
-        ann = cls.model_fields[info.field_name].annotation
-        takes_bool = ann is bool or bool in getattr(ann, "__args__", ())
-        if isinstance(value, bool) and not takes_bool:
-            raise ValueError(f"must be a number, not the boolean {str(value).lower()}")
-        if takes_bool and value is not None and not isinstance(value, bool):
-            raise ValueError("must be true or false")
-        return value
+
+class _Section(_Frozen):
+    _no_booleans_as_numbers = field_validator("*", mode="before")(classmethod(_strict_bool))
 
 
 class RotorConfig(_Section):
-    """Rigid vertical rotor (model.md §1-§2)."""
+    """Rigid rotor (model.md §1-§2): what both rigid models share."""
 
     mass_kg: float = Field(gt=0.0, description="rotor mass m")
     polar_inertia_kg_m2: float = Field(gt=0.0, description="polar moment of inertia J_p")
     transverse_inertia_kg_m2: float = Field(
         gt=0.0, description="transverse moment of inertia J_d about the centre of mass"
     )
-    bearing_distance_m: float = Field(
-        gt=0.0, description="distance l from the centre of mass up to the auxiliary-bearing plane"
-    )
-    journal_diameter_m: float = Field(gt=0.0, description="rotor (sleeve) diameter d_R at the AB")
-    unbalance_kg_m: float = Field(ge=0.0, description="AB-plane equivalent unbalance U (Eq. 2.9)")
+    journal_diameter_m: float = Field(gt=0.0, description="rotor (sleeve) diameter d_R at the ABs")
+    unbalance_kg_m: float = Field(
+        ge=0.0, description="AB-plane equivalent unbalance U (Eq. 2.9); model rigid_5dof: its "
+        "moment U h sets the couple unbalance when that is not given")
     unbalance_phase_rad: float = Field(default=0.0, description="angle of U at θ = 0")
-    # Model B (the free rotor, model.md Eq. 2.3):
-    lower_bearing_distance_m: float | None = Field(
-        default=None, gt=0.0, description="model B: distance l_l from the centre of mass down to "
-        "the lower AB plane (needed when the lower AB is on)",
-    )
+
+
+class Rotor5DOFConfig(RotorConfig):
+    """The free rigid rotor of model rigid_5dof (model.md Eq. 2.3)."""
+
     static_unbalance_kg_m: float = Field(
-        default=0.0, ge=0.0, description="model B: static unbalance m e at the centre of mass"
+        default=0.0, ge=0.0, description="static unbalance m e at the centre of mass"
     )
     static_unbalance_phase_rad: float = 0.0
     couple_unbalance_kg_m2: float | None = Field(
-        default=None, ge=0.0, description="model B: couple unbalance (J_d − J_p) τ; None: U l, "
-        "the moment of model A's AB-plane unbalance",
+        default=None, ge=0.0, description="couple unbalance (J_d − J_p) τ; None: U h of the "
+        "first station, the moment of the AB-plane unbalance",
     )
     couple_unbalance_phase_rad: float | None = Field(
-        default=None, description="model B: phase of the couple unbalance; None: unbalance_phase_rad"
+        default=None, description="phase of the couple unbalance; None: unbalance_phase_rad"
     )
     center_of_mass_fixed: bool = Field(
-        default=False, description="model B: hold the centre of mass laterally (a constraint, "
-        "which makes model B's upper AB obey model A)",
+        default=False, description="hold the centre of mass laterally (a constraint, which makes "
+        "the first station obey model rigid_3dof)",
     )
-
-    @property
-    def couple_unbalance(self) -> float:
-        if self.couple_unbalance_kg_m2 is not None:
-            return self.couple_unbalance_kg_m2
-        return self.unbalance_kg_m * self.bearing_distance_m
 
     @property
     def couple_phase(self) -> float:
@@ -141,67 +144,144 @@ class AuxiliaryBearingConfig(_Section):
         return self.bearing().static_load_rating_is_estimate
 
 
-class GeometryConfig(_Section):
-    """Gaps between rotor and inner ring (model.md §3)."""
 
+
+class StationConfig(_Section):
+    """One auxiliary-bearing station: where it sits, its bearing, gap, friction and damping."""
+
+    name: str = Field(pattern=STATION_NAME_PATTERN, description="the station's name in run "
+                      "files, summaries and keys (lower-case letters, digits, _)")
+    height_m: float = Field(description="signed distance of the AB plane above the centre of "
+                            "mass (negative: below)")
+    bearing: AuxiliaryBearingConfig
     radial_clearance_m: float = Field(gt=0.0, description="radial gap c = (d_i − d_R)/2")
-    axial_gap_m: float = Field(gt=0.0, description="axial gap g_a to the inner-ring end face")
-    face_radius_m: float | None = Field(
-        default=None, gt=0.0, description="mean radius R_e of the end-face annulus; None: d_i/2"
-    )
-    axial_bearing: Literal["upper", "lower"] = Field(
-        default="upper", description="model B: the AB whose end face carries the rotor's weight"
-    )
-
-
-class FrictionConfig(_Section):
-    """Rotor-inner-ring Coulomb friction (model.md §6)."""
-
-    coefficient: float = Field(ge=0.0, description="kinetic coefficient μ")
-    static_coefficient: float | None = Field(
+    friction_coefficient: float = Field(ge=0.0, description="kinetic rotor-ring coefficient μ")
+    static_friction_coefficient: float | None = Field(
         default=None, ge=0.0, description="μ_s ≥ μ; None means μ_s = μ (the paper's single μ)"
     )
-    end_face: Literal["torque", "lateral"] = Field(
-        default="torque",
-        description="end-face friction as a pure torque with slip R_e(Ω − β̇) (default), or the "
-        "literal reading: a lateral force opposite Δv added to the cylinder friction (§6.4)",
-    )
-    axial: Literal["separate", "literal"] = Field(
-        default="separate",
-        description="axial cylinder friction only without end-face contact (default) or always",
-    )
+    damping_coefficient_s: float = Field(
+        ge=0.0, description="contact damping factor c_d: c = c_d · k_lin (Sopanen & Mikkola 2003)")
 
     @model_validator(mode="after")
-    def _static_not_below_kinetic(self) -> FrictionConfig:
-        if self.static_coefficient is not None and self.static_coefficient < self.coefficient:
-            raise ValueError(
-                f"static_coefficient ({self.static_coefficient}) must be >= coefficient "
-                f"({self.coefficient})"
-            )
+    def _static_not_below_kinetic(self) -> StationConfig:
+        mu_s = self.static_friction_coefficient
+        if mu_s is not None and mu_s < self.friction_coefficient:
+            raise ValueError(f"static_friction_coefficient ({mu_s}) must be >= "
+                             f"friction_coefficient ({self.friction_coefficient})")
         return self
 
     @property
     def mu_s(self) -> float:
-        return self.coefficient if self.static_coefficient is None else self.static_coefficient
+        s = self.static_friction_coefficient
+        return self.friction_coefficient if s is None else s
 
 
-class DampingConfig(_Section):
-    """Contact damping c = c_d · k_lin (Sopanen & Mikkola 2003; model.md §5)."""
+class AxialConfig(_Section):
+    """The end face that carries the rotor's weight, and the friction laws of the contact."""
 
-    coefficient_s: float = Field(ge=0.0, description="damping factor c_d")
-
-
-class LowerBearingConfig(_Section):
-    """Model B's lower auxiliary bearing; unset values repeat the upper AB's."""
-
-    enabled: bool = Field(default=False, description="the paper's simplification: no lower AB")
-    auxiliary_bearing: AuxiliaryBearingConfig | None = Field(
-        default=None, description="bearing, c_Tf and ring inertia; None: as the upper AB"
+    station: str | None = Field(
+        default=None, description="name of the station whose inner-ring end face carries the "
+        "rotor's weight; None: the first station")
+    gap_m: float = Field(gt=0.0, description="axial gap g_a to the inner-ring end face")
+    face_radius_m: float | None = Field(
+        default=None, gt=0.0, description="mean radius R_e of the end-face annulus; None: half "
+        "the bore d_i of that station")
+    end_face_friction: Literal["torque", "lateral"] = Field(
+        default="torque",
+        description="end-face friction as a pure torque with slip R_e(Ω − β̇) (default), or the "
+        "literal reading: a lateral force opposite Δv added to the cylinder friction (§6.4)",
     )
-    radial_clearance_m: float | None = Field(default=None, gt=0.0)
-    friction_coefficient: float | None = Field(default=None, ge=0.0)
-    static_friction_coefficient: float | None = Field(default=None, ge=0.0)
-    damping_coefficient_s: float | None = Field(default=None, ge=0.0)
+    cylinder_friction: Literal["separate", "literal"] = Field(
+        default="separate",
+        description="axial cylinder friction only without end-face contact (default) or always",
+    )
+
+
+class _Machine(_Frozen):
+    # Not a _Section: a before-validator on every field would hide the model's name from the
+    # discriminated union; the one number here is checked on its own.
+    model: str = Field(description="the model's registry name (rotordrop.models)")
+    gravity_m_s2: float = Field(default=9.81, ge=0.0)
+    rotor: RotorConfig
+    stations: tuple[StationConfig, ...] = Field(min_length=1)
+    axial: AxialConfig
+
+    _no_booleans_as_numbers = field_validator("gravity_m_s2", mode="before")(
+        classmethod(_strict_bool))
+
+    @model_validator(mode="after")
+    def _check_stations(self) -> _Machine:
+        names = [s.name for s in self.stations]
+        for n in names:
+            if names.count(n) > 1:
+                raise ValueError(f"stations: the name {n!r} is given {names.count(n)} times (each "
+                                 "station needs its own)")
+        if self.axial.station is not None and self.axial.station not in names:
+            raise ValueError(f"axial.station = {self.axial.station!r}: no such station (the "
+                             f"stations are {', '.join(names)})")
+        return self
+
+    @property
+    def axial_station(self) -> int:
+        """Index of the station whose end face carries the weight."""
+        a = self.axial.station
+        return 0 if a is None else [s.name for s in self.stations].index(a)
+
+    @property
+    def face_radius_m(self) -> float:
+        """R_e: as given, else half the bore of the axial station, d_i = d_R + 2c (model.md §3)."""
+        r = self.axial.face_radius_m
+        if r is not None:
+            return r
+        c = self.stations[self.axial_station].radial_clearance_m
+        return 0.5 * (self.rotor.journal_diameter_m + 2.0 * c)
+
+
+class Rigid3DOFMachine(_Machine):
+    """Model rigid_3dof (the paper's model A): the rotor tilts about its centre of mass, which
+    holds still laterally; one station above it."""
+
+    model: Literal["rigid_3dof"]
+    rotor: RotorConfig
+    stations: tuple[StationConfig, ...] = Field(min_length=1, max_length=1)
+
+    @model_validator(mode="after")
+    def _station_above(self) -> Rigid3DOFMachine:
+        if self.stations[0].height_m <= 0.0:
+            raise ValueError(f"stations.{self.stations[0].name}.height_m = "
+                             f"{self.stations[0].height_m}: model rigid_3dof's station sits above "
+                             "the centre of mass (allowed: > 0 m)")
+        return self
+
+
+class Rigid5DOFMachine(_Machine):
+    """Model rigid_5dof (the paper's model B): the free rigid rotor; a station above the centre
+    of mass and, optionally, one below."""
+
+    model: Literal["rigid_5dof"]
+    rotor: Rotor5DOFConfig
+    stations: tuple[StationConfig, ...] = Field(min_length=1, max_length=2)
+
+    @model_validator(mode="after")
+    def _stations_above_below(self) -> Rigid5DOFMachine:
+        if self.axial.end_face_friction != "torque":
+            raise ValueError("axial.end_face_friction: model rigid_5dof supports 'torque' only")
+        st = self.stations
+        if st[0].height_m <= 0.0:
+            raise ValueError(f"stations.{st[0].name}.height_m = {st[0].height_m}: the first "
+                             "station sits above the centre of mass (allowed: > 0 m)")
+        if len(st) > 1 and st[1].height_m >= 0.0:
+            raise ValueError(f"stations.{st[1].name}.height_m = {st[1].height_m}: the second "
+                             "station sits below the centre of mass (allowed: < 0 m)")
+        return self
+
+    @property
+    def couple_unbalance(self) -> float:
+        c = self.rotor.couple_unbalance_kg_m2
+        return self.rotor.unbalance_kg_m * self.stations[0].height_m if c is None else c
+
+
+Machine = Annotated[Rigid3DOFMachine | Rigid5DOFMachine, Field(discriminator="model")]
 
 
 class InitialStateConfig(_Section):
@@ -228,7 +308,7 @@ class InitialStateConfig(_Section):
 
 
 class SolverConfig(_Section):
-    """Dormand-Prince 5(4) settings (model.md §8)."""
+    """Dormand-Prince 5(4) settings and the stick-slip numerics (model.md §6.2, §8)."""
 
     rtol: float = Field(default=1e-6, gt=1e-13, lt=1e-1)
     atol_position_m: float = Field(default=1e-10, gt=0.0)
@@ -243,7 +323,6 @@ class SolverConfig(_Section):
     )
     min_step_s: float = Field(default=1e-14, gt=0.0)
     max_steps: int = Field(default=20_000_000, ge=1)
-    output_rate_hz: float = Field(default=10_000.0, gt=0.0)
     stick_hysteresis: float = Field(
         default=0.01, ge=0.0, lt=1.0, description="stick is left when the bound is exceeded by this"
     )
@@ -253,13 +332,21 @@ class SolverConfig(_Section):
     baumgarte_time_s: float = Field(
         default=1e-3, gt=0.0, description="τ_B of the stick drift correction (§6.2)"
     )
-    segments: int = Field(default=100, ge=1, le=100_000, description="progress-bar segments")
+
+
+class OutputConfig(_Section):
+    """What a run keeps and how (none of it changes a simulated number but the sample rate)."""
+
+    rate_hz: float = Field(default=10_000.0, gt=0.0, description="sample rate of the series")
     contact_log: bool = Field(
         default=True, description="write the contact log (every contact's onset, end and peaks) "
         "beside the resampled series")
-    output_in_memory_mb: float = Field(
+    in_memory_mb: float = Field(
         default=256.0, ge=0.0, description="planned output size above which the samples go to a "
         "file as the run goes (memory then stays bounded whatever the end time)")
+    progress_segments: int = Field(
+        default=100, ge=1, le=100_000, description="how often the kernel returns to report "
+        "progress (segments of the end time)")
 
 
 class StopConfig(_Section):
@@ -333,28 +420,22 @@ class Config(_Section):
     name: str | None = Field(
         default=None, max_length=200, description="the case's name in titles and reports; None: "
         "the case file's name, else the parameter set")
-    model: Literal["A", "B"] = Field(
-        default="A", description="A (registry name rigid_3dof): 3-DOF rotor tilting about G (the "
-        "paper); B (rigid_5dof): the free 5-DOF rotor with upper and lower ABs",
-    )
-
-    @field_validator("model", mode="before")
-    @classmethod
-    def _registry_name(cls, v):
-        # The registry names of rotordrop.models are accepted and stored as the paper's letters,
-        # so that a case's hash does not depend on which name it was given by.
-        return {"rigid_3dof": "A", "rigid_5dof": "B"}.get(v, v)
-    gravity_m_s2: float = Field(default=9.81, ge=0.0)
-    rotor: RotorConfig
-    auxiliary_bearing: AuxiliaryBearingConfig
-    geometry: GeometryConfig
-    friction: FrictionConfig
-    damping: DampingConfig
-    lower_bearing: LowerBearingConfig = LowerBearingConfig()
+    machine: Machine
     initial_state: InitialStateConfig
     solver: SolverConfig = SolverConfig()
     stop: StopConfig = StopConfig()
     analysis: AnalysisConfig = AnalysisConfig()
+    output: OutputConfig = OutputConfig()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _registry_name(cls, data: Any) -> Any:
+        # The paper's letters are accepted for machine.model and stored as registry names, so
+        # that a case's hash does not depend on which name it was given by.
+        m = data.get("machine") if isinstance(data, dict) else None
+        if isinstance(m, dict) and m.get("model") in MODEL_ALIASES:
+            data = {**data, "machine": {**m, "model": MODEL_ALIASES[m["model"]]}}
+        return data
 
     @model_validator(mode="after")
     def _check_consistency(self) -> Config:
@@ -364,93 +445,113 @@ class Config(_Section):
             self.stop.whirl_check_time_s
         ):
             raise ValueError("stop.whirl_check_window_s must not exceed stop.whirl_check_time_s")
-        lb = self.lower_bearing
-        if self.model == "A":
-            if lb.enabled:
-                raise ValueError("lower_bearing.enabled needs model = 'B' (model A has one AB)")
-            if self.geometry.axial_bearing != "upper":
-                raise ValueError("geometry.axial_bearing = 'lower' needs model = 'B'")
-            s = self.initial_state
-            if any((s.tilt_x_rad, s.tilt_y_rad, s.tilt_rate_x_rad_s, s.tilt_rate_y_rad_s)):
-                raise ValueError("initial_state.tilt_* need model = 'B' (model A's state is the "
-                                 "AB point: use x_m, y_m, vx_m_s, vy_m_s)")
-        else:
-            if self.friction.end_face != "torque":
-                raise ValueError("friction.end_face: model B supports 'torque' only")
-            if lb.enabled and self.rotor.lower_bearing_distance_m is None:
-                raise ValueError("rotor.lower_bearing_distance_m is required when "
-                                 "lower_bearing.enabled (allowed: > 0 m)")
-            if self.geometry.axial_bearing == "lower" and not lb.enabled:
-                raise ValueError("geometry.axial_bearing = 'lower' needs lower_bearing.enabled")
+        s = self.initial_state
+        if self.model == "rigid_3dof" and any(
+                (s.tilt_x_rad, s.tilt_y_rad, s.tilt_rate_x_rad_s, s.tilt_rate_y_rad_s)):
+            raise ValueError("initial_state.tilt_* need machine.model = 'rigid_5dof' (model "
+                             "rigid_3dof's state is the AB point: use x_m, y_m, vx_m_s, vy_m_s)")
         return self
 
     # ---- derived ----------------------------------------------------------------------------
+    @property
+    def model(self) -> str:
+        """The registry name of the case's model (``rotordrop.models``)."""
+        return self.machine.model
+
     @property
     def case_name(self) -> str:
         """What titles call this case: its ``name``, else its parameter set."""
         return self.name or self.parameter_set
 
-    @property
-    def inner_ring_bore_m(self) -> float:
-        """d_i = d_R + 2c (model.md §3.1)."""
-        return self.rotor.journal_diameter_m + 2.0 * self.geometry.radial_clearance_m
-
-    @property
-    def face_radius_m(self) -> float:
-        r = self.geometry.face_radius_m
-        return 0.5 * self.inner_ring_bore_m if r is None else r
-
     # ---- overrides --------------------------------------------------------------------------
     def with_overrides(self, overrides: dict[str, Any] | None = None, **kw: Any) -> Config:
-        """A new validated config with dotted keys replaced, e.g. ``{"friction.coefficient": 0.2}``
-        or ``{"geometry.radial_clearance_m": "0.2 mm"}`` (units converted as everywhere else).
+        """A new validated config with dotted keys replaced, e.g.
+        ``{"machine.stations.upper.friction_coefficient": 0.2}`` or a schema-1 key such as
+        ``{"geometry.radial_clearance_m": "0.2 mm"}`` (units converted as everywhere else).
 
         Raises ``ConfigError`` (a ``ValueError``) naming every bad key, value and what is
         allowed."""
-        from pydantic import ValidationError
+        from .overrides import apply_case_overrides
 
-        from .casefile import ConfigError, apply_overrides, problems_from_validation
-
-        data = self.model_dump(mode="python")
-        if problems := apply_overrides(data, {**(overrides or {}), **kw}):
-            raise ConfigError(problems)
-        try:
-            return Config.model_validate(data)
-        except ValidationError as exc:
-            raise ConfigError(problems_from_validation(exc)) from None
+        return apply_case_overrides(self, {**(overrides or {}), **kw})
 
     def canonical_json(self) -> str:
         return json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
 
 
+def _segment(item: Any, i: int) -> str:
+    """A list item's key part: a station by its name, anything else by its index."""
+    return item["name"] if isinstance(item, dict) and isinstance(item.get("name"), str) else str(i)
+
+
 def flatten_dotted(data: dict[str, Any], prefix: str = ""):
-    """(dotted key, value) of every leaf of a nested dict, depth first, in order."""
+    """(dotted key, value) of every leaf of a nested dict, depth first, in order; a list of
+    tables (the stations) is walked item by item, each under its name."""
     for k, v in data.items():
         if isinstance(v, dict):
             yield from flatten_dotted(v, f"{prefix}{k}.")
+        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, dict) for x in v):
+            for i, x in enumerate(v):
+                yield from flatten_dotted(x, f"{prefix}{k}.{_segment(x, i)}.")
         else:
             yield f"{prefix}{k}", v
 
 
+def _children(node: Any, part: str) -> list[Any] | None:
+    """The items of a list of tables that a key part names: a name, an index, or ``*`` (all)."""
+    if not (isinstance(node, (list, tuple)) and all(isinstance(x, dict) for x in node)):
+        return None
+    if part == "*":
+        return list(node)
+    hit = [x for i, x in enumerate(node) if part in (_segment(x, i), str(i))]
+    return hit[:1] or None
+
+
 def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
-    """Set ``data[a][b][c] = value`` for key "a.b.c", refusing keys that do not exist."""
+    """Set ``data[a][b][c] = value`` for key "a.b.c", refusing keys that do not exist. In a list
+    of tables (the stations) a part names one item by its name or index, or all of them (*)."""
     parts = key.split(".")
-    node: Any = data
+    nodes: list[Any] = [data]
     for i, part in enumerate(parts[:-1]):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(f"unknown configuration key {'.'.join(parts[: i + 1])!r} (in {key!r})")
-        node = node[part]
-        if node is None:
-            node = {}
-    if not isinstance(node, dict) or parts[-1] not in node:
-        raise KeyError(f"unknown configuration key {key!r}")
-    node[parts[-1]] = value
+        nxt: list[Any] = []
+        for node in nodes:
+            if isinstance(node, dict) and part in node:
+                child = node[part]
+                if child is None:
+                    child = node[part] = {}
+                if isinstance(child, tuple):
+                    child = node[part] = list(child)
+                nxt.append(child)
+            elif (items := _children(node, part)) is not None:
+                nxt.extend(items)
+            else:
+                raise KeyError(f"unknown configuration key {'.'.join(parts[: i + 1])!r} (in {key!r})")
+        nodes = nxt
+    for node in nodes:
+        if not isinstance(node, dict) or parts[-1] not in node:
+            raise KeyError(f"unknown configuration key {key!r}")
+    for node in nodes:
+        node[parts[-1]] = value
+
+
+def get_dotted(data: dict[str, Any], key: str) -> Any:
+    """The value at a dotted key (a list part as in :func:`set_dotted`, one item); KeyError if
+    there is none."""
+    node: Any = data
+    for part in key.split("."):
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif (items := _children(node, part)) is not None and part != "*":
+            node = items[0]
+        else:
+            raise KeyError(f"unknown configuration key {key!r}")
+    return node
 
 
 @dataclass(frozen=True)
 class Station:
-    """One auxiliary-bearing station of a case, its settings resolved (unset ones of model B's
-    lower AB repeat the upper AB's): what the packers, the metrics and the checks read."""
+    """One auxiliary-bearing station of a case, resolved: what the packers, the metrics and the
+    checks read."""
 
     index: int
     name: str
@@ -463,25 +564,10 @@ class Station:
     carries_axial: bool  # its inner ring's end face takes the rotor's weight
 
 
-STATION_NAMES = ("upper", "lower")  # model A's one AB is the upper AB of the paper's rotor
-
-
 def stations(cfg: Config) -> tuple[Station, ...]:
     """The case's auxiliary-bearing stations in order (the first carries today's bare keys)."""
-    r = cfg.rotor
-    upper = Station(0, STATION_NAMES[0], cfg.auxiliary_bearing, r.bearing_distance_m,
-                    cfg.geometry.radial_clearance_m, cfg.friction.coefficient, cfg.friction.mu_s,
-                    cfg.damping.coefficient_s, cfg.geometry.axial_bearing == "upper")
-    if not (cfg.model == "B" and cfg.lower_bearing.enabled):
-        return (upper,)
-    lb = cfg.lower_bearing
-    mu = cfg.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
-    mu_s = lb.static_friction_coefficient
-    if mu_s is None:
-        mu_s = cfg.friction.mu_s if lb.friction_coefficient is None else mu
-    cd = cfg.damping.coefficient_s if lb.damping_coefficient_s is None else lb.damping_coefficient_s
-    lower = Station(1, STATION_NAMES[1], lb.auxiliary_bearing or cfg.auxiliary_bearing,
-                    -(r.lower_bearing_distance_m or r.bearing_distance_m),
-                    lb.radial_clearance_m or cfg.geometry.radial_clearance_m, mu, max(mu_s, mu),
-                    cd, cfg.geometry.axial_bearing == "lower")
-    return upper, lower
+    m = cfg.machine
+    ax = m.axial_station
+    return tuple(Station(k, s.name, s.bearing, s.height_m, s.radial_clearance_m,
+                         s.friction_coefficient, s.mu_s, s.damping_coefficient_s, k == ax)
+                 for k, s in enumerate(m.stations))

@@ -34,7 +34,7 @@ def main(out_dir: str = "demo-output") -> int:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     cfg = load_preset("sun2021")
-    table = bearing_table(cfg.auxiliary_bearing, 5000 * np.pi / 30,
+    table = bearing_table(cfg.machine.stations[0].bearing, 5000 * np.pi / 30,
                           np.linspace(0, 0.3e-3, 7), np.linspace(0, 0.1e-3, 5))
     print("Preset bearing (duplex DB pair), radial load-deflection:")
     for r in table["radial"]:

@@ -49,66 +49,76 @@ class Implausible:
     high: float
     why: str
     meant: str | None
+    shown: str = ""  # the key as messages show it (its schema-1 name beside it)
 
     def message(self) -> str:
         hint = f" — did you mean {self.value:g} {self.meant}?" if self.meant else ""
-        return (f"{self.key} = {self.value:g} {self.unit} is implausible{hint} (plausible: "
+        return (f"{self.shown or self.key} = {self.value:g} {self.unit} is implausible{hint} (plausible: "
                 f"{self.low:.3g}–{self.high:.3g} {self.unit}: {self.why})")
 
 
 @dataclass(frozen=True)
 class Rule:
+    """A key's plausible range; ``*`` in the key: every station, by its name."""
+
     key: str
     unit: str
     bounds: Callable[[Config], tuple[float, float]]
     why: str
+    magnitude: bool = False  # the range bounds |value| (a signed height)
 
 
 def _r(cfg: Config) -> float:
-    return 0.5 * cfg.rotor.journal_diameter_m
+    return 0.5 * cfg.machine.rotor.journal_diameter_m
 
 
+def _m(cfg: Config) -> float:
+    return cfg.machine.rotor.mass_kg
+
+
+def _reach(cfg: Config) -> float:
+    return max(abs(s.height_m) for s in cfg.machine.stations)
+
+
+_ST = "machine.stations.*."
 RULES: tuple[Rule, ...] = (
-    Rule("rotor.mass_kg", "kg", lambda c: (0.05, 1e5), "rotors from 50 g to 100 t"),
-    Rule("rotor.journal_diameter_m", "m", lambda c: (2e-3, 2.0), "journals from 2 mm to 2 m"),
-    Rule("rotor.bearing_distance_m", "m", lambda c: (2e-3, 10.0),
-         "centre of mass to AB plane, 2 mm to 10 m"),
-    Rule("rotor.polar_inertia_kg_m2", "kg m2",
-         lambda c: (c.rotor.mass_kg * (0.2 * _r(c)) ** 2, c.rotor.mass_kg * (60.0 * _r(c)) ** 2),
+    Rule("machine.rotor.mass_kg", "kg", lambda c: (0.05, 1e5), "rotors from 50 g to 100 t"),
+    Rule("machine.rotor.journal_diameter_m", "m", lambda c: (2e-3, 2.0),
+         "journals from 2 mm to 2 m"),
+    Rule(_ST + "height_m", "m", lambda c: (2e-3, 10.0),
+         "centre of mass to AB plane, 2 mm to 10 m", magnitude=True),
+    Rule("machine.rotor.polar_inertia_kg_m2", "kg m2",
+         lambda c: (_m(c) * (0.2 * _r(c)) ** 2, _m(c) * (60.0 * _r(c)) ** 2),
          "radius of gyration between 0.2 and 60 journal radii"),
-    Rule("rotor.transverse_inertia_kg_m2", "kg m2",
-         lambda c: (c.rotor.mass_kg * (0.2 * _r(c)) ** 2,
-                    c.rotor.mass_kg * (4.0 * max(c.rotor.bearing_distance_m, _r(c))) ** 2),
+    Rule("machine.rotor.transverse_inertia_kg_m2", "kg m2",
+         lambda c: (_m(c) * (0.2 * _r(c)) ** 2, _m(c) * (4.0 * max(_reach(c), _r(c))) ** 2),
          "radius of gyration between 0.2 journal radii and 4 bearing distances"),
-    Rule("rotor.unbalance_kg_m", "kg m", lambda c: (0.0, 1e-3 * c.rotor.mass_kg),
+    Rule("machine.rotor.unbalance_kg_m", "kg m", lambda c: (0.0, 1e-3 * _m(c)),
          "mass eccentricity U/m up to 1 mm"),
-    Rule("geometry.radial_clearance_m", "m",
-         lambda c: (2e-5 * c.rotor.journal_diameter_m, 0.05 * c.rotor.journal_diameter_m),
+    Rule(_ST + "radial_clearance_m", "m",
+         lambda c: (4e-5 * _r(c), 0.1 * _r(c)),
          "clearance 0.002 %–5 % of the journal diameter"),
-    Rule("geometry.axial_gap_m", "m", lambda c: (1e-6, 0.05), "axial gap 1 µm to 50 mm"),
+    Rule("machine.axial.gap_m", "m", lambda c: (1e-6, 0.05), "axial gap 1 µm to 50 mm"),
     Rule("initial_state.spin_speed_rad_s", "rad/s",
          lambda c: (0.1, min(1.5e4, 600.0 / _r(c))),
          "spin 1 rpm to 143 000 rpm, journal surface below 600 m/s"),
     Rule("initial_state.inner_ring_speed_rad_s", "rad/s",
          lambda c: (-2.0 * c.initial_state.spin_speed_rad_s,
                     2.0 * c.initial_state.spin_speed_rad_s), "at most twice the spin"),
-    Rule("auxiliary_bearing.friction_torque_coefficient", "1", lambda c: (0.0, 20.0),
+    Rule(_ST + "bearing.friction_torque_coefficient", "1", lambda c: (0.0, 20.0),
          "c_Tf from 0 to 20 times the running torque"),
-    Rule("auxiliary_bearing.ring_inertia_kg_m2", "kg m2",
-         lambda c: (1e-9, 0.05 * c.rotor.polar_inertia_kg_m2 + 1e-3),
+    Rule(_ST + "bearing.ring_inertia_kg_m2", "kg m2",
+         lambda c: (1e-9, 0.05 * c.machine.rotor.polar_inertia_kg_m2 + 1e-3),
          "the inner ring (with balls and cage) far lighter than the rotor"),
-    Rule("friction.coefficient", "1", lambda c: (0.0, 1.0), "dry friction 0–1"),
-    Rule("gravity_m_s2", "m/s2", lambda c: (0.0, 30.0), "up to three g"),
+    Rule(_ST + "friction_coefficient", "1", lambda c: (0.0, 1.0), "dry friction 0–1"),
+    Rule("machine.gravity_m_s2", "m/s2", lambda c: (0.0, 30.0), "up to three g"),
 )
 
 
-def _value(cfg: Config, key: str) -> float | None:
-    node = cfg
-    for part in key.split("."):
-        node = getattr(node, part, None)
-        if node is None:
-            return None
-    return float(node)
+def _keys(cfg: Config, key: str) -> list[str]:
+    if "*" not in key:
+        return [key]
+    return [key.replace("*", s.name) for s in cfg.machine.stations]
 
 
 def _slip(key: str, value: float, low: float, high: float) -> str | None:
@@ -122,15 +132,22 @@ def _slip(key: str, value: float, low: float, high: float) -> str | None:
 
 
 def implausible_values(cfg: Config) -> list[Implausible]:
-    """Every value of ``cfg`` outside its plausible range, in rule order."""
+    """Every value of ``cfg`` outside its plausible range, in rule order; each names the key as
+    :func:`rotordrop.config_v1.shown_key` does (its schema-1 name beside it)."""
+    from .config import get_dotted
+    from .config_v1 import shown_key
+
+    data = cfg.model_dump(mode="python")
     out = []
     for rule in RULES:
-        v = _value(cfg, rule.key)
-        if v is None:
-            continue
         lo, hi = rule.bounds(cfg)
-        if lo <= v <= hi:
-            continue
-        out.append(Implausible(rule.key, v, rule.unit, lo, hi, rule.why,
-                               _slip(rule.key, v, lo, hi)))
+        for key in _keys(cfg, rule.key):
+            v = get_dotted(data, key)
+            if v is None:
+                continue
+            v = float(v)
+            if lo <= (abs(v) if rule.magnitude else v) <= hi:
+                continue
+            slip = _slip(key, abs(v) if rule.magnitude else v, lo, hi)
+            out.append(Implausible(key, v, rule.unit, lo, hi, rule.why, slip, shown_key(cfg, key)))
     return out

@@ -23,7 +23,6 @@ import xarray as xr
 
 from ._version import __version__
 from .casefile import config_to_toml
-from .config import Config
 from .presets import case_provenance
 from .touchdown import output
 from .touchdown.output import CHUNK_ROWS, Digests, open_lazily
@@ -261,7 +260,9 @@ def _checked_result(ds: xr.Dataset, path: str | Path, allow_invalid: bool) -> Re
         raise ValueError(f"not a valid rotordrop run file: {path} (missing variables "
                          f"{absent or ['time']})")
     try:
-        cfg = Config.model_validate_json(attrs["config_json"])
+        from .casefile import config_from_data
+
+        cfg = config_from_data(json.loads(attrs["config_json"]))
         stats = json.loads(attrs["solver_statistics_json"])
         summary = json.loads(attrs["summary_json"])
     except ValueError as exc:

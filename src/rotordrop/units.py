@@ -147,6 +147,9 @@ def convert_tree(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
         key = f"{prefix}{k}"
         if isinstance(v, dict):
             out[k] = convert_tree(v, key + ".")
+        elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            # A list of tables (the stations): each item under its name, else its index.
+            out[k] = [convert_tree(x, f"{key}.{x.get('name', i)}.") for i, x in enumerate(v)]
         else:
             out[k] = to_si(key, v)
     return out

@@ -56,7 +56,7 @@ def run_study(cfg: Config, *, n_grid: int = 28, band: tuple[float, ...] = (0.3, 
     grid = sweep(cfg, SweepSpec(grid={CTF: grid_values(n_grid)}), workers=workers,
                  out_dir=out / "grid" if out else None, write_runs=False, progress=progress,
                  resume=bool(out and (out / "grid" / "sweep.json").exists()))
-    U = cfg.rotor.unbalance_kg_m
+    U = cfg.machine.rotor.unbalance_kg_m
     # The band, plus the paper's two extreme cases (claim 6 compares them as ensembles).
     mc_spec = SweepSpec(grid={CTF: [0.1, *band, 2.0]}, n_samples=n_mc, seed=seed, random={
         "rotor.unbalance_kg_m": f"normal:{U}:{0.005 * U}",

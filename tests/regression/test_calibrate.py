@@ -26,7 +26,7 @@ def test_recovers_unbalance_and_damping(preset):
     assert res.values["damping.coefficient_s"] == pytest.approx(1.5e-5, rel=0.05)
     assert res.loss < 1.0  # the sampled peak force carries ~0.1 % step-sequence noise
     assert len(res.history) >= 8 and res.n_runs >= 16
-    assert res.config.rotor.unbalance_kg_m == res.values["rotor.unbalance_kg_m"]
+    assert res.config.machine.rotor.unbalance_kg_m == res.values["rotor.unbalance_kg_m"]
 
 
 def test_cli_writes_a_case_that_reruns(tmp_path):
@@ -35,7 +35,7 @@ def test_cli_writes_a_case_that_reruns(tmp_path):
                                  "--coarse", "8", "--maxiter", "10"])
     assert r.exit_code == 0, r.output
     cfg = rd.load_config(out)
-    assert cfg.rotor.unbalance_kg_m == pytest.approx(2.2e-3, rel=0.02)
+    assert cfg.machine.rotor.unbalance_kg_m == pytest.approx(2.2e-3, rel=0.02)
     # Named after the output file, never after a shipped preset (whose provenance it would cite).
     assert cfg.stop.t_end_s == 0.05 and cfg.parameter_set == "cal"
     text = out.read_text()
@@ -58,11 +58,11 @@ def test_bad_specs(section, fragment):
 
 def test_cli_rejects_unknown_parameter(tmp_path):
     text = Path("examples/calibrate_first_impact.toml").read_text().replace(
-        '"rotor.unbalance_kg_m" = [5e-4, 5e-3]', '"rotor.unbalnce_kg_m" = [5e-4, 5e-3]')
+        '"machine.rotor.unbalance_kg_m" = [5e-4, 5e-3]', '"machine.rotor.unbalnce_kg_m" = [5e-4, 5e-3]')
     p = tmp_path / "bad.toml"
     p.write_text(text)
     r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
-    assert r.exit_code == 2 and "rotor.unbalnce_kg_m" in r.output
+    assert r.exit_code == 2 and "machine.rotor.unbalnce_kg_m" in r.output
     assert not (tmp_path / "o.toml").exists()
 
 
@@ -86,8 +86,8 @@ def test_cli_rejects_unknown_metric_before_any_run(tmp_path):
 
 
 def test_cli_rejects_inverted_bounds(tmp_path):
-    p = _spec_variant(tmp_path, '"rotor.unbalance_kg_m" = [5e-4, 5e-3]',
-                      '"rotor.unbalance_kg_m" = [5e-3, 5e-4]')
+    p = _spec_variant(tmp_path, '"machine.rotor.unbalance_kg_m" = [5e-4, 5e-3]',
+                      '"machine.rotor.unbalance_kg_m" = [5e-3, 5e-4]')
     r = CliRunner().invoke(app, ["calibrate", str(p), "-o", str(tmp_path / "o.toml")])
     assert r.exit_code == 2 and "low < high" in r.output
     assert "internal error" not in r.output

@@ -88,7 +88,7 @@ def test_report_command_and_content(run_files, tmp_path):
     assert rd.__version__ in text and "backward" in text
     assert text.count("data:image/png;base64,") == 4
     assert "exceeds C and C0" in text and "outside the bearing model" in text
-    assert "geometry.radial_clearance_m" in text and "paper" in text  # case and provenance
+    assert "machine.stations.upper.radial_clearance_m" in text and "paper" in text  # case, provenance
     assert not re.search(r"""(src|href)=["']https?://""", text)  # nothing fetched from a network
 
 

@@ -19,18 +19,16 @@ def test_model_b_run_file_metrics_figures_report(tmp_path):
     s = res.summary
     assert s["n_radial_contacts"] >= 1 and s["lower_n_radial_contacts"] >= 1
     assert len(s["lower_max_normal_force_by_window_N"]) == 3
-    assert s["lower_rated_dynamic_load_N"] == cfg.auxiliary_bearing.rated_dynamic_load_N
+    assert s["lower_rated_dynamic_load_N"] == cfg.machine.stations[0].bearing.rated_dynamic_load_N
     back = rd.load_result(rd.save_result(res, tmp_path / "b.nc"))
     xr.testing.assert_identical(res.dataset, back.dataset)
-    assert back.config.model == "B"
+    assert back.config.model == "rigid_5dof"
     ds = back.dataset
     # The AB points are the kinematics of model.md Eq. 1.1.
-    r = cfg.rotor
+    h_up, h_lo = (s.height_m for s in cfg.machine.stations)  # signed: the lower one below G
     assert list(ds.station.values) == ["upper", "lower"]
-    assert np.allclose(ds.x.sel(station="upper").values,
-                       ds.x0.values + r.bearing_distance_m * ds.tilt_y.values)
-    assert np.allclose(ds.y.sel(station="lower").values,
-                       ds.y0.values + r.lower_bearing_distance_m * ds.tilt_x.values)
+    assert np.allclose(ds.x.sel(station="upper").values, ds.x0.values + h_up * ds.tilt_y.values)
+    assert np.allclose(ds.y.sel(station="lower").values, ds.y0.values - h_lo * ds.tilt_x.values)
     for kind, fn in PLOT_KINDS.items():
         ax = fn(back)
         assert ax.lines, kind

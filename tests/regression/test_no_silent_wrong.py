@@ -29,8 +29,9 @@ def _random_drops(n=54, seed=20261215):
     for i in range(n):
         name = presets[i % 3]
         cfg = rd.load_preset(name)
-        u_key = "rotor.static_unbalance_kg_m" if cfg.model == "B" else "rotor.unbalance_kg_m"
-        u0 = cfg.rotor.static_unbalance_kg_m if cfg.model == "B" else cfg.rotor.unbalance_kg_m
+        u_key = "rotor.static_unbalance_kg_m" if cfg.model == "rigid_5dof" else "rotor.unbalance_kg_m"
+        r = cfg.machine.rotor
+        u0 = r.static_unbalance_kg_m if cfg.model == "rigid_5dof" else r.unbalance_kg_m
         over = {
             CTF: float(np.exp(rng.uniform(np.log(0.05), np.log(2.0)))),
             u_key: float(u0 * rng.uniform(0.9, 1.1)),

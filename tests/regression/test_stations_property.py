@@ -27,13 +27,13 @@ RADIAL_CHANNEL = {"upper": CONTACT_CHANNELS.index("radial"),
 def _random_b_drops(n=6, seed=20261216):
     rng = np.random.default_rng(seed)
     base = rd.load_preset("sun2021_b")
-    c = base.geometry.radial_clearance_m
+    c = base.machine.stations[0].radial_clearance_m
     for _ in range(n):
         yield base.with_overrides({
             "stop.t_end_s": 0.08,
             "lower_bearing.radial_clearance_m": float(c * rng.uniform(0.7, 1.3)),
             "lower_bearing.friction_coefficient": float(rng.uniform(0.05, 0.2)),
-            "rotor.lower_bearing_distance_m": float(base.rotor.bearing_distance_m
+            "rotor.lower_bearing_distance_m": float(base.machine.stations[0].height_m
                                                     * rng.uniform(0.6, 1.4)),
             "auxiliary_bearing.friction_torque_coefficient": float(rng.uniform(0.1, 2.0)),
             "initial_state.x_m": float(rng.normal(0.0, 1e-5)),

@@ -17,7 +17,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("_lazy", "_version", "_jit", "units"),
     ("bearing",),
     ("solver",),
-    ("config", "casefile", "plausibility", "presets", "schema"),
+    ("config", "config_v1", "casefile", "overrides", "plausibility", "presets", "schema"),
     ("models",),
     ("touchdown", "runfile", "cases"),
     ("analysis",),

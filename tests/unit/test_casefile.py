@@ -70,11 +70,11 @@ def test_example_reproduces_the_preset_at_ctf_0_4():
 def test_layering_preset_file_set_python():
     case = {"preset": "sun2021", "friction": {"coefficient": 0.2}, "rotor": {"mass_kg": "250 kg"}}
     cfg = build_config(case, overrides={"friction.coefficient": 0.25})
-    assert cfg.friction.coefficient == 0.25  # --set wins over the file
-    assert cfg.rotor.mass_kg == 250.0  # the file wins over the preset
-    assert cfg.rotor.journal_diameter_m == rd.load_preset("sun2021").rotor.journal_diameter_m
+    assert cfg.machine.stations[0].friction_coefficient == 0.25  # --set wins over the file
+    assert cfg.machine.rotor.mass_kg == 250.0  # the file wins over the preset
+    assert cfg.machine.rotor.journal_diameter_m == rd.load_preset("sun2021").machine.rotor.journal_diameter_m
     cfg2 = cfg.with_overrides({"friction.coefficient": 0.3})  # Python last
-    assert cfg2.friction.coefficient == 0.3 and cfg2.rotor.mass_kg == 250.0
+    assert cfg2.machine.stations[0].friction_coefficient == 0.3 and cfg2.machine.rotor.mass_kg == 250.0
 
 
 def test_without_preset_the_case_must_be_complete():
@@ -112,7 +112,7 @@ def test_set_option_values(item, key, value):
 def test_schema_accepts_unit_strings_and_preset():
     schema = case_json_schema()
     assert "sun2021" in schema["properties"]["preset"]["enum"]
-    rc = schema["$defs"]["GeometryConfig"]["properties"]["radial_clearance_m"]
+    rc = schema["$defs"]["StationConfig"]["properties"]["radial_clearance_m"]
     types = {b.get("type") for b in rc["anyOf"]}
     assert {"number", "string"} <= types
     number = next(b for b in rc["anyOf"] if b.get("type") == "number")

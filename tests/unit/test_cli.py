@@ -29,10 +29,16 @@ def test_params_list_and_show():
     assert r.exit_code == 0 and "sun2021" in r.output and "Sun" in r.output
     r = invoke("params", "show", "sun2021")
     assert r.exit_code == 0
-    line = next(ln for ln in r.output.splitlines() if ln.startswith("geometry.radial_clearance_m"))
+    line = next(ln for ln in r.output.splitlines()
+                if ln.startswith("machine.stations.upper.radial_clearance_m"))
     assert "0.00019" in line and " m " in line and "paper" in line
     rows = json.loads(invoke("params", "show", "sun2021", "--json").output)
-    assert {r["key"] for r in rows} >= {CTF, "rotor.mass_kg", "stop.t_end_s"}
+    assert {r["key"] for r in rows} >= {"machine.stations.upper.bearing.friction_torque_coefficient",
+                                        "machine.rotor.mass_kg", "stop.t_end_s"}
+    # each row names the key a schema-1 case file gives it
+    by_key = {r["key"]: r for r in rows}
+    assert by_key["machine.stations.upper.radial_clearance_m"]["schema_1_key"] == (
+        "geometry.radial_clearance_m")
 
 
 def test_params_validate_and_schema(tmp_path):
@@ -41,7 +47,7 @@ def test_params_validate_and_schema(tmp_path):
     r = invoke("params", "validate", EXAMPLE, "--show")
     assert r.exit_code == 0 and "friction_torque_coefficient = 0.4" in r.output
     schema = json.loads(invoke("params", "schema").output)
-    assert schema["title"] == "rotordrop case file" and "rotor" in schema["properties"]
+    assert schema["title"] == "rotordrop case file" and "machine" in schema["properties"]
 
 
 def test_bearing_command():
@@ -68,7 +74,7 @@ def test_simulate_writes_a_run_file_that_reads_back(tmp_path):
 
     for k, v in back.summary.items():
         assert saved[k] == nan_as_none(v), k
-    assert back.config.auxiliary_bearing.friction_torque_coefficient == 2.0
+    assert back.config.machine.stations[0].bearing.friction_torque_coefficient == 2.0
     assert [p.name for p in out.parent.iterdir()] == ["ctf2.nc"]  # no temporary left
 
 

@@ -37,7 +37,7 @@ def test_free_conical_whirl_frequencies(base_b):
     w0 = 1e-3
     cfg = _free(base_b, **{"initial_state.tilt_rate_y_rad_s": w0})
     res = simulate(cfg)
-    r = cfg.rotor
+    r = cfg.machine.rotor
     W = cfg.initial_state.spin_speed_rad_s
     lam = r.polar_inertia_kg_m2 * W / r.transverse_inertia_kg_m2
     t = res.dataset.time.values
@@ -46,8 +46,8 @@ def test_free_conical_whirl_frequencies(base_b):
     # The centre of mass stays put (no force), and the upper AB point follows h φ.
     assert np.max(np.abs(res.dataset.x0.values)) < 1e-15
     up = res.dataset.sel(station="upper")
-    assert np.max(np.abs(up.x.values + 1j * up.y.values
-                         - r.bearing_distance_m * phi)) < 1e-7 * r.bearing_distance_m * w0 / lam
+    h = cfg.machine.stations[0].height_m
+    assert np.max(np.abs(up.x.values + 1j * up.y.values - h * phi)) < 1e-7 * h * w0 / lam
 
 
 def test_free_cylindrical_motion_is_a_translation(base_b):
@@ -70,7 +70,7 @@ def test_unbalance_response_static_and_couple(base_b):
     cfg = _free(base_b, **{"rotor.static_unbalance_kg_m": me, "rotor.couple_unbalance_kg_m2": Uc})
     res = simulate(cfg)
     ds = res.dataset
-    r = cfg.rotor
+    r = cfg.machine.rotor
     W = cfg.initial_state.spin_speed_rad_s
     t = ds.time.values
     e = me / r.mass_kg
@@ -107,10 +107,10 @@ def test_energy_conserved_with_contact_at_either_bearing(base_b, which):
     # Contacts at the lower AB alone are contacts of the rotor (the invariants count every
     # station's), so the run is valid.
     assert res.is_valid, res.summary["invalid_reasons"]
-    r = cfg.rotor
+    r = cfg.machine.rotor
     kin = (0.5 * r.mass_kg * (ds.vx0.values**2 + ds.vy0.values**2)
            + 0.5 * r.transverse_inertia_kg_m2 * (ds.tilt_rate_x.values**2 + ds.tilt_rate_y.values**2))
-    pair = BearingPair(cfg.auxiliary_bearing.row)
+    pair = BearingPair(cfg.machine.stations[0].bearing.row)
     defl = ds.radial_deflection.sel(station=which)
     V = np.array([_potential(pair, d) for d in defl.values[::10]])
     E = kin[::10] + V
@@ -128,7 +128,7 @@ def test_symmetric_rotor_with_static_unbalance_moves_cylindrically(base_b):
     res = simulate(cfg)
     ds = res.dataset
     assert res.summary["n_radial_contacts"] >= 2
-    c = cfg.geometry.radial_clearance_m
+    c = cfg.machine.stations[0].radial_clearance_m
     up, low = ds.sel(station="upper"), ds.sel(station="lower")
     assert np.max(np.abs(up.x.values - low.x.values)) < 1e-6 * c
     assert np.max(np.abs(up.y.values - low.y.values)) < 1e-6 * c

@@ -30,8 +30,10 @@ def _cli(*args, cwd=None):
     ("rotor.mass_kg", 240_000_000.0, None),
 ])
 def test_a_unit_slip_is_named(key, value, meant):
+    from rotordrop.overrides import schema2_key
+
     cfg = rd.load_preset("sun2021").with_overrides({key: value})
-    found = [f for f in implausible_values(cfg) if f.key == key]
+    found = [f for f in implausible_values(cfg) if f.key == schema2_key(cfg, key)]
     assert found, key
     assert found[0].meant == meant
     if meant:
@@ -89,7 +91,7 @@ def test_simulate_without_a_case_says_what_it_runs(tmp_path):
 def test_units_everywhere(tmp_path):
     cfg = rd.load_preset("sun2021").with_overrides({"geometry.radial_clearance_m": "0.2 mm",
                                                     "initial_state.spin_speed_rad_s": "18000 rev/min"})
-    assert cfg.geometry.radial_clearance_m == pytest.approx(2e-4, rel=1e-15)
+    assert cfg.machine.stations[0].radial_clearance_m == pytest.approx(2e-4, rel=1e-15)
     assert cfg.initial_state.spin_speed_rad_s == pytest.approx(18000 * 2 * np.pi / 60, rel=1e-15)
     with pytest.raises(rd.ConfigError, match=r"rotor\.mass_kg"):
         rd.load_preset("sun2021").with_overrides({"rotor.mass_kg": "3 m"})
@@ -110,8 +112,8 @@ def test_the_calculator_uses_the_ratings_simulate_uses(tmp_path):
 
     table = json.loads(r.stdout)
     cfg = rd.load_config(case)
-    assert table["dynamic_load_rating_N"] == cfg.auxiliary_bearing.rated_dynamic_load_N == 17800.0
-    assert table["static_load_rating_N"] == cfg.auxiliary_bearing.rated_static_load_N == 11600.0
+    assert table["dynamic_load_rating_N"] == cfg.machine.stations[0].bearing.rated_dynamic_load_N == 17800.0
+    assert table["static_load_rating_N"] == cfg.machine.stations[0].bearing.rated_static_load_N == 11600.0
     assert table["dynamic_load_rating_is_estimate"] is False
     assert table["speed_rad_s"] == pytest.approx(100 * np.pi, rel=1e-15)
 
@@ -202,9 +204,10 @@ def test_params_show_takes_a_case_and_says_where_each_value_came_from(tmp_path):
     import json
 
     rows = {row["key"]: row for row in json.loads(r.stdout)}
-    assert rows["rotor.mass_kg"]["kind"] == "file" and rows["rotor.mass_kg"]["value"] == "200"
-    assert rows["friction.coefficient"]["kind"] == "--set"
-    assert rows["rotor.journal_diameter_m"]["kind"] not in ("file", "--set", "default")
+    mass = rows["machine.rotor.mass_kg"]
+    assert mass["kind"] == "file" and mass["value"] == "200" and mass["schema_1_key"] == "rotor.mass_kg"
+    assert rows["machine.stations.upper.friction_coefficient"]["kind"] == "--set"
+    assert rows["machine.rotor.journal_diameter_m"]["kind"] not in ("file", "--set", "default")
     assert rows["name"]["value"] == "mine"
 
 

@@ -58,8 +58,8 @@ def test_file_is_self_describing(tmp_path, short_result):
     assert rd.Config.model_validate_json(a["config_json"]) == short_result.config
     assert "friction_torque_coefficient = 2.0" in a["case_toml"]
     prov = json.loads(a["provenance_json"])
-    assert prov["auxiliary_bearing.friction_torque_coefficient"]["kind"] == "case"
-    assert prov["geometry.radial_clearance_m"]["kind"] == "paper"
+    assert prov["machine.stations.upper.bearing.friction_torque_coefficient"]["kind"] == "case"
+    assert prov["machine.stations.upper.radial_clearance_m"]["kind"] == "paper"
     assert json.loads(a["solver_settings_json"])["rtol"] == short_result.config.solver.rtol
     assert json.loads(a["solver_statistics_json"])["n_steps_accepted"] > 0
     assert json.loads(a["summary_json"])["termination"] == a["termination"]

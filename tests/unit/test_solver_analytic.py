@@ -104,7 +104,7 @@ def test_case_files_take_the_registry_names():
     base = rd.load_preset("sun2021")
     by_name = base.with_overrides({"model": "rigid_5dof"})
     by_letter = base.with_overrides({"model": "B"})
-    assert by_name.model == "B"
+    assert by_name.model == "rigid_5dof"
     assert case_id_of(by_name) == case_id_of(by_letter)  # the name given does not change the hash
 
 

@@ -28,9 +28,10 @@ def test_v12_free_unbalance_response(preset):
     cfg = _free(preset, **{"solver.rtol": 1e-10, "solver.atol_position_m": 1e-15,
                            "solver.atol_velocity_m_s": 1e-12})
     res = simulate(cfg)
-    r = cfg.rotor
+    r = cfg.machine.rotor
     W = cfg.initial_state.spin_speed_rad_s
-    A = r.unbalance_kg_m * r.bearing_distance_m**2 / (r.polar_inertia_kg_m2 - r.transverse_inertia_kg_m2)
+    h = cfg.machine.stations[0].height_m
+    A = r.unbalance_kg_m * h**2 / (r.polar_inertia_kg_m2 - r.transverse_inertia_kg_m2)
     lam = r.polar_inertia_kg_m2 * W / r.transverse_inertia_kg_m2
     assert lam == pytest.approx(436.3, abs=0.1)
     assert abs(A) == pytest.approx(0.25e-3, rel=1e-9)
@@ -64,10 +65,10 @@ def test_v13_v14_synchronous_forward_whirl(preset):
     """V13: F_n ≈ (J_d − J_p)/l² Ω² r + U Ω²; V14: Ω̇ ≈ −T_IE/(J_p + J_IR)."""
     cfg, res = _steady_forward(preset)
     ds = res.dataset.isel(station=0).sel(time=slice(1.5, 2.0))
-    r = cfg.rotor
+    r = cfg.machine.rotor
     W = ds.spin_speed.values
     rr = ds.eccentricity.values
-    fn_expected = ((r.transverse_inertia_kg_m2 - r.polar_inertia_kg_m2) / r.bearing_distance_m**2
+    fn_expected = ((r.transverse_inertia_kg_m2 - r.polar_inertia_kg_m2) / cfg.machine.stations[0].height_m**2
                    * W**2 * rr + r.unbalance_kg_m * W**2)
     assert np.mean(ds.normal_force.values) == pytest.approx(np.mean(fn_expected), rel=0.02)
     assert np.mean(ds.normal_force.values) == pytest.approx(480.0, rel=0.03)
@@ -76,7 +77,7 @@ def test_v13_v14_synchronous_forward_whirl(preset):
     t = ds.time.values
     slope = np.polyfit(t, W, 1)[0]
     expected = -np.mean(ds.ring_drag.values) / (r.polar_inertia_kg_m2
-                                                + cfg.auxiliary_bearing.ring_inertia_kg_m2)
+                                                + cfg.machine.stations[0].bearing.ring_inertia_kg_m2)
     assert slope == pytest.approx(expected, rel=0.05)
     assert expected == pytest.approx(-0.24, rel=0.05)
 
@@ -90,11 +91,12 @@ def test_v15_planetary_backward_whirl_limit(preset):
     W = ds.spin_speed.values
     rr = ds.eccentricity.values
     ad = ds.whirl_speed.values
-    R = cfg.rotor.journal_diameter_m / 2
+    R = cfg.machine.rotor.journal_diameter_m / 2
     assert np.all(np.abs(ds.inner_ring_speed.values) < 1e-6)
     assert np.mean(ad) == pytest.approx(np.mean(-R * W / rr), rel=2e-3)
-    r = cfg.rotor
-    fn = (r.transverse_inertia_kg_m2 * ad**2 - r.polar_inertia_kg_m2 * W * ad) * rr / r.bearing_distance_m**2
+    r = cfg.machine.rotor
+    h = cfg.machine.stations[0].height_m
+    fn = (r.transverse_inertia_kg_m2 * ad**2 - r.polar_inertia_kg_m2 * W * ad) * rr / h**2
     assert np.mean(ds.normal_force.values) == pytest.approx(np.mean(fn), rel=0.02)
 
 
@@ -113,8 +115,8 @@ def test_v16_energy_conserved_radial_only(preset):
     res = simulate(cfg)
     assert res.summary["n_radial_contacts"] >= 3
     ds = res.dataset.isel(station=0)
-    pair = BearingPair(cfg.auxiliary_bearing.row)
-    Me = cfg.rotor.transverse_inertia_kg_m2 / cfg.rotor.bearing_distance_m**2
+    pair = BearingPair(cfg.machine.stations[0].bearing.row)
+    Me = cfg.machine.rotor.transverse_inertia_kg_m2 / cfg.machine.stations[0].height_m**2
     E = 0.5 * Me * (ds.vx.values**2 + ds.vy.values**2)
     V = np.array([_potential(pair, d) for d in ds.radial_deflection.values[::10]])
     E = E[::10] + V
@@ -131,12 +133,12 @@ def test_v16_energy_conserved_axial_only(preset):
     res = simulate(cfg)
     assert res.summary["n_axial_contacts"] >= 2
     ds = res.dataset.isel(station=0)
-    pair = BearingPair(cfg.auxiliary_bearing.row)
-    m, g = cfg.rotor.mass_kg, cfg.gravity_m_s2
+    pair = BearingPair(cfg.machine.stations[0].bearing.row)
+    m, g = cfg.machine.rotor.mass_kg, cfg.machine.gravity_m_s2
     E = 0.5 * m * ds.vz.values**2 + m * g * ds.z.values
     V = np.array([_potential(pair, d, axial=True) for d in ds.axial_deflection.values[::10]])
     E = E[::10] + V
-    scale = m * g * cfg.geometry.axial_gap_m
+    scale = m * g * cfg.machine.axial.gap_m
     assert np.max(np.abs(E - E[0])) < 1e-6 * scale
 
 

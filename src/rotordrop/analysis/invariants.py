@@ -44,7 +44,7 @@ def _arrays(ds, names) -> dict[str, np.ndarray]:
 
 def _energy_names(cfg: Config) -> list[str]:
     names = ["vz", "z", "spin_speed", "inner_ring_speed", "vx", "vy"]
-    if cfg.model == "B":
+    if cfg.model == "rigid_5dof":
         names += ["vx0", "vy0", "tilt_rate_x", "tilt_rate_y"]
     return names
 
@@ -58,21 +58,21 @@ def mechanical_energy(ds, cfg: Config) -> np.ndarray:
     of its variables (name → array; a station variable with a column per station).
     """
     var = _arrays(ds, _energy_names(cfg))
-    r = cfg.rotor
-    m, g = r.mass_kg, cfg.gravity_m_s2
+    r = cfg.machine.rotor
+    m, g = r.mass_kg, cfg.machine.gravity_m_s2
     sts = stations(cfg)
     ring = np.asarray(var["inner_ring_speed"]).reshape(len(var["vz"]), -1)
     e = (0.5 * m * var["vz"] ** 2 + m * g * var["z"]
          + 0.5 * r.polar_inertia_kg_m2 * var["spin_speed"] ** 2
          + 0.5 * sts[0].bearing.ring_inertia_kg_m2 * ring[:, 0] ** 2)
-    if cfg.model == "B":
+    if cfg.model == "rigid_5dof":
         e = e + (0.5 * m * (var["vx0"] ** 2 + var["vy0"] ** 2)
                  + 0.5 * r.transverse_inertia_kg_m2 * (var["tilt_rate_x"] ** 2
                                                        + var["tilt_rate_y"] ** 2))
         for st in sts[1:]:
             e = e + 0.5 * st.bearing.ring_inertia_kg_m2 * ring[:, st.index] ** 2
         return e
-    m_e = r.transverse_inertia_kg_m2 / r.bearing_distance_m ** 2
+    m_e = r.transverse_inertia_kg_m2 / sts[0].height_m ** 2
     return e + 0.5 * m_e * (var["vx"] ** 2 + var["vy"] ** 2)
 
 
@@ -141,8 +141,8 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
             for k in BALANCE_NAMES}
     scale = float(abs(e0) + w_u_max + abs(sum(last[f"energy_{k}"] for k in DISSIPATION_PATHS)))
     tol = ENERGY_BALANCE_TOLERANCE * max(scale, 1e-300)
-    jp = cfg.rotor.polar_inertia_kg_m2
-    m, g = cfg.rotor.mass_kg, cfg.gravity_m_s2
+    jp = cfg.machine.rotor.polar_inertia_kg_m2
+    m, g = cfg.machine.rotor.mass_kg, cfg.machine.gravity_m_s2
     d_min = {k: (np.inf, 0.0) for k in DISSIPATION_PATHS}
     worst, worst_t, finite = 0.0, 0.0, True
     spin0 = other0 = z0 = None

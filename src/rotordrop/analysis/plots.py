@@ -112,7 +112,7 @@ def shade_out_of_validity(ax, ds, i0: int = 0, i1: int | None = None) -> None:
 
 def _label(result) -> str:
     ensure_metrics(result)
-    c = result.config.auxiliary_bearing.friction_torque_coefficient
+    c = result.config.machine.stations[0].bearing.friction_torque_coefficient
     return f"{result.config.case_name}, c_Tf = {c:g}"
 
 
@@ -210,7 +210,7 @@ def plot_axial(result, ax=None, window: Sequence[float] | None = None):
     ax = _axes(ax)
     ds = _window(result.dataset, window if window is not None else (0.0, 0.05))
     ax.plot(ds.time, ds.z * 1e3, lw=0.8, label="z")
-    g = result.config.geometry.axial_gap_m * 1e3
+    g = result.config.machine.axial.gap_m * 1e3
     ax.axhline(-g, color="k", ls="--", lw=1.0, label=f"end face, z = −{g:.3g} mm")
     shade_out_of_validity(ax, result.dataset, *_rows(result.dataset, window if window is not None
                                                      else (0.0, 0.05)))

@@ -149,7 +149,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
         ["max normal force", f"{_fmt(s['max_normal_force_N'])} N ({_fmt(s['max_normal_force_over_C'])} C)"],
         ["rated dynamic load C / static C0",
          f"{_fmt(s['rated_dynamic_load_N'])} N / {_fmt(s['rated_static_load_N'])} N"
-         + (" (ISO estimates)" if cfg.auxiliary_bearing.dynamic_load_rating_N is None else "")],
+         + (" (ISO estimates)" if cfg.machine.stations[0].bearing.dynamic_load_rating_N is None else "")],
         ["max AB radial deflection", f"{_fmt(s['max_radial_deflection_m'] * 1e3)} mm"],
         ["largest ball load / validity load (4.2 GPa)",
          f"{_fmt(s['max_ball_load_N'])} N / {_fmt(s['validity_ball_load_N'])} N"
@@ -159,7 +159,7 @@ def _run_section(result, source: str, level: int) -> list[str]:
          f"{_fmt(100 * s['validity_violation_time_fraction'])} %"],
         ["simulated time", f"{_fmt(s['t_end_s'])} s"],
     ]
-    tag = f"c_Tf = {cfg.auxiliary_bearing.friction_torque_coefficient:g}"
+    tag = f"c_Tf = {cfg.machine.stations[0].bearing.friction_torque_coefficient:g}"
     case_rows = [[r["key"], r["value"], r["unit"], r["kind"], r["source"]]
                  for r in parameter_rows(cfg, case_provenance(cfg))]
     return [
@@ -230,18 +230,18 @@ def report_html(results: Sequence[Any], sources: Sequence[str] | None = None,
     if title is None:
         r0 = results[0]
         title = (f"rotordrop drop report: {r0.config.case_name}, c_Tf = "
-                 + ", ".join(f"{r.config.auxiliary_bearing.friction_torque_coefficient:g}"
+                 + ", ".join(f"{r.config.machine.stations[0].bearing.friction_torque_coefficient:g}"
                              for r in results))
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     body = [f"<h1>{html.escape(title)}</h1>",
             f'<p class="meta">rotordrop {__version__} · generated {now}</p>']
     if len(results) > 1:
-        header = ["metric"] + [f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}"
+        header = ["metric"] + [f"c_Tf = {r.config.machine.stations[0].bearing.friction_torque_coefficient:g}"
                                for r in results]
         rows = [[k] + [r.summary.get(k, float("nan")) for r in results] for k in COMPARE_KEYS]
         # The headline warnings of every run, before the comparison that would hide them.
         for r in results:
-            tag = f"c_Tf = {r.config.auxiliary_bearing.friction_torque_coefficient:g}: "
+            tag = f"c_Tf = {r.config.machine.stations[0].bearing.friction_torque_coefficient:g}: "
             body += [w.replace('<p class="warn">', f'<p class="warn">{html.escape(tag)}', 1)
                      for w in _warnings(r.summary, r.config)]
         body += ["<h2>Comparison</h2>", _table(header, rows)]

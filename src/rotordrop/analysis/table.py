@@ -56,8 +56,7 @@ def study_frame(runs: Any, by: str = CTF) -> pd.DataFrame:
 
 
 def config_value(cfg: Any, key: str) -> Any:
-    """The value of a dotted key of a configuration."""
-    value = cfg
-    for part in key.split("."):
-        value = getattr(value, part)
-    return value
+    """The value of a dotted key of either schema in a configuration."""
+    from ..overrides import config_value as value_at
+
+    return value_at(cfg, key)

@@ -23,7 +23,7 @@ def _assembly_from_file(path: Path):
 
     data: dict[str, Any] = read_case_file(path)
     if "preset" in data or "rotor" in data:
-        return load_config(path).auxiliary_bearing
+        return load_config(path).machine.stations[0].bearing
     ab = convert_tree(dict(data.get("auxiliary_bearing", data)), "auxiliary_bearing.")
     if "row" not in ab:
         from ..bearing import BallBearing
@@ -117,7 +117,7 @@ def bearing(
         else:
             from ..presets import load_preset
 
-            b = load_preset(preset).auxiliary_bearing
+            b = load_preset(preset).machine.stations[0].bearing
     except ValidationError as exc:
         from ..casefile import problems_from_validation
 

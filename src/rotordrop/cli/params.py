@@ -65,13 +65,15 @@ def show(
         from_file = {k for k, _ in flatten_dotted(convert_tree(data))} if is_file else set()
     except ConfigError as exc:
         fail(str(exc))
+    from ..overrides import schema2_key
+
     prov = case_provenance(cfg)
     for key in from_file - {"preset"}:
-        prov[key] = {"kind": "file", "source": f"set in {name}"}
+        prov[schema2_key(cfg, key)] = {"kind": "file", "source": f"set in {name}"}
     if is_file and not named:
         prov["name"] = {"kind": "file", "source": "the case file's name"}
     for key in overrides:
-        prov[key] = {"kind": "--set", "source": f"--set {key}={overrides[key]}"}
+        prov[schema2_key(cfg, key)] = {"kind": "--set", "source": f"--set {key}={overrides[key]}"}
     rows = parameter_rows(cfg, prov)
     if as_json:
         typer.echo(json.dumps(rows, indent=2))
@@ -107,7 +109,7 @@ def validate(
     else:
         typer.echo(f"{file}: valid ({cfg.case_name!r}, parameter set {cfg.parameter_set!r}, "
                    f"model {cfg.model}, "
-                   f"c_Tf = {cfg.auxiliary_bearing.friction_torque_coefficient:g}, "
+                   f"c_Tf = {cfg.machine.stations[0].bearing.friction_torque_coefficient:g}, "
                    f"t_end = {cfg.stop.t_end_s:g} s){study_text}")
 
 

@@ -107,7 +107,7 @@ def simulate(
         raise typer.Exit(EXIT_INTERRUPTED) from None
     if not quiet:
         typer.echo(f"rotordrop: {cfg.case_name}, c_Tf = "
-                   f"{cfg.auxiliary_bearing.friction_torque_coefficient:g}: {res.termination}")
+                   f"{cfg.machine.stations[0].bearing.friction_torque_coefficient:g}: {res.termination}")
         from ..analysis.summary import shown_summary
 
         typer.echo(summary_table(shown_summary(res.summary, res.config)))

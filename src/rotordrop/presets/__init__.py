@@ -35,14 +35,32 @@ def _module(name: str):
 
 def load_preset(name: str) -> Config:
     """The validated configuration of a named parameter set, e.g. ``load_preset("sun2021")``."""
-    from ..config import Config
+    from ..casefile import config_from_data
 
-    return Config.model_validate(_module(name).parameters())
+    return config_from_data(_module(name).parameters())
 
 
 def preset_provenance(name: str) -> dict[str, Provenance]:
-    """Dotted key → provenance of every value the preset sets."""
-    return dict(_module(name).PROVENANCE)
+    """Dotted key (schema 2, a station by its name) → provenance of every value the preset
+    sets. A preset module states it in the paper's terms (schema-1 keys); a station a preset
+    leaves to repeat the first one (schema 1's lower AB) has the first station's provenance."""
+    from ..config import flatten_dotted
+    from ..config_v1 import v2_key
+
+    cfg = load_preset(name)
+    names = tuple(s.name for s in cfg.machine.stations)
+    out: dict[str, Provenance] = {}
+    for key, prov in _module(name).PROVENANCE.items():
+        out[v2_key(key, names) or key] = prov
+    first = f"machine.stations.{names[0]}."
+    for key, _ in flatten_dotted(cfg.model_dump(mode="python")):
+        for other in names[1:]:
+            if key.startswith(f"machine.stations.{other}.") and key not in out:
+                src = out.get(first + key.removeprefix(f"machine.stations.{other}."))
+                if src is not None:
+                    out[key] = Provenance(src.kind, src.source, "; ".join(
+                        x for x in (src.note, f"as station {names[0]!r}") if x))
+    return out
 
 
 def preset_citation(name: str) -> str:
@@ -68,8 +86,12 @@ def case_provenance(cfg: Config) -> dict[str, dict[str, str]]:
 def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str, str]]:
     """Key, value, SI unit and provenance of every field of a configuration."""
     from ..config import flatten_dotted
+    from ..config_v1 import downgrade, v2_key
     from ..units import si_unit_of
 
+    d1 = downgrade(cfg)
+    names = tuple(s.name for s in cfg.machine.stations)
+    old_names = {v2_key(k, names): k for k, _ in flatten_dotted(d1)} if d1 is not None else {}
     rows = []
     for key, value in flatten_dotted(cfg.model_dump(mode="json")):
         unit = si_unit_of(key)
@@ -81,5 +103,6 @@ def parameter_rows(cfg, provenance: dict[str, dict[str, str]]) -> list[dict[str,
             "unit": unit[0] if unit else "",
             "kind": p.get("kind", "default"),
             "source": "; ".join(x for x in (p.get("source", ""), p.get("note", "")) if x),
+            "schema_1_key": old_names.get(key, ""),  # its name in a schema-1 case file
         })
     return rows

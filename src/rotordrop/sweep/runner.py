@@ -40,7 +40,7 @@ def warm() -> bool:
     from ..api import simulate
     from ..presets import load_preset
 
-    simulate(load_preset("sun2021").with_overrides({"stop.t_end_s": 2e-3, "solver.segments": 1}))
+    simulate(load_preset("sun2021").with_overrides({"stop.t_end_s": 2e-3, "output.progress_segments": 1}))
     return True
 
 

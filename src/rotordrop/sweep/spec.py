@@ -182,14 +182,25 @@ class Case:
 # leaves them out. A study folder still refuses a resume under other analysis definitions, so
 # that its table never mixes two of them; the progress setting it ignores.
 # Where the output is kept while the run goes, the contact log and the case's name do not change
-# one either.
+# one either. (The keys of the case's schema-1 form, see case_id_of.)
 NOT_IN_CASE_ID = (("solver", "segments"), ("solver", "output_in_memory_mb"),
                   ("solver", "contact_log"), ("analysis", None), ("name", None))
+NOT_IN_CASE_ID_2 = (("output", "progress_segments"), ("output", "in_memory_mb"),
+                    ("output", "contact_log"), ("analysis", None), ("name", None))
 
 
 def case_id_of(cfg: Config) -> str:
-    data = cfg.model_dump(mode="json")
-    for section, key in NOT_IN_CASE_ID:
+    """The hash of what changes a case's numbers. It is taken of the case's schema-1 form where
+    it has one (at most two stations): the id a case had before schema 2, so that a study begun
+    then resumes without computing a finished case again."""
+    from ..config_v1 import ConfigV1, downgrade
+
+    d1 = downgrade(cfg)
+    if d1 is not None:
+        data, leave_out = ConfigV1.model_validate(d1).model_dump(mode="json"), NOT_IN_CASE_ID
+    else:
+        data, leave_out = cfg.model_dump(mode="json"), NOT_IN_CASE_ID_2
+    for section, key in leave_out:
         if key is None:
             data.pop(section, None)
         else:
@@ -233,7 +244,7 @@ def _cost(cfg: Config) -> float:
     touchdowns run to t_end in forward whirl, high ones usually stop at the whirl check."""
     t_end = cfg.stop.t_end_s
     if cfg.stop.stop_on_backward_whirl and cfg.stop.whirl_check_time_s < t_end:
-        ctf = cfg.auxiliary_bearing.friction_torque_coefficient
+        ctf = cfg.machine.stations[0].bearing.friction_torque_coefficient
         p_long = 1.0 / (1.0 + math.exp((ctf - 0.5) / 0.1))
         return cfg.stop.whirl_check_time_s + p_long * (t_end - cfg.stop.whirl_check_time_s)
     return t_end

@@ -60,12 +60,19 @@ def read_manifest(out: Path) -> dict[str, Any]:
 def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
     """Refuse to resume a folder that holds a different study."""
     m = read_manifest(out)
-    old = json.loads(json.dumps(m["base_config"]))
+    from ..casefile import config_from_data
+
+    try:  # a study begun before schema 2 holds its base case in schema 1
+        old = json.loads(config_from_data(m["base_config"]).model_dump_json())
+    except ValueError:
+        old = None
     new = json.loads(base.model_dump_json())
     for d in (old, new):
+        if d is None:
+            continue
         d.pop("name", None)  # what the case is called
-        for key in ("segments", "output_in_memory_mb", "contact_log"):  # never change a number
-            d.get("solver", {}).pop(key, None)
+        for key in ("progress_segments", "in_memory_mb", "contact_log"):  # never change a number
+            d.get("output", {}).pop(key, None)
     if old != new or m["spec"] != json.loads(spec.model_dump_json()):
         raise ValueError(f"{out} holds a different study (its base case or sweep spec differ); "
                          "use another output folder, or the same case and spec to resume")

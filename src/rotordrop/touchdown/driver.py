@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..config import Config, stations
+from ..config_v1 import shown_key
 from ..models import get_model
 from ..models.common import layout as L
 from ..solver import layout as S
@@ -57,12 +58,12 @@ def run_touchdown(cfg: Config, *, progress: ProgressCallback | bool | None = Non
     finished, so that the run file holds them); without it the summary says only whether the
     integration failed.
 
-    ``progress`` is a callable ``(t_now, t_end)`` called ``solver.segments`` times over the run,
+    ``progress`` is a callable ``(t_now, t_end)`` called ``output.progress_segments`` times over the run,
     or ``True`` for a tqdm bar over simulated time. The kernel returns to Python at those points
     (and at the whirl check) without ending a step there, so neither changes a number.
 
     Memory stays bounded: the kernel's output buffers are emptied as the run goes, into memory
-    while the planned output is below ``solver.output_in_memory_mb``, else into a NetCDF file
+    while the planned output is below ``output.in_memory_mb``, else into a NetCDF file
     that the result's dataset then reads lazily. ``run_file``: write the run file there
     (atomically, as ``save_result`` does); a large run streams into it directly.
     """
@@ -74,10 +75,10 @@ def run_touchdown(cfg: Config, *, progress: ProgressCallback | bool | None = Non
 
         raise ConfigError(problems)
     wall0 = time.perf_counter()
-    dt_out = 1.0 / cfg.solver.output_rate_hz
+    dt_out = 1.0 / cfg.output.rate_hz
     n_out = n_output_samples(cfg)
     planned_bytes = n_out * values_per_sample(cfg) * 8
-    spill = planned_bytes > cfg.solver.output_in_memory_mb * 2**20
+    spill = planned_bytes > cfg.output.in_memory_mb * 2**20
     path = None
     sink: MemorySink | FileSink = MemorySink(cfg, dt_out)
     ds = None
@@ -145,7 +146,7 @@ def _check_room(folder: Path, need: int, cfg: Config) -> None:
     if need > free:
         from ..casefile import ConfigError
 
-        raise ConfigError([("solver.output_rate_hz", cfg.solver.output_rate_hz,
+        raise ConfigError([(shown_key(cfg, "output.rate_hz"), cfg.output.rate_hz,
                             f"with stop.t_end_s = {cfg.stop.t_end_s:g} s the output needs about "
                             f"{need / 2**30:.1f} GiB in {folder} and {free / 2**30:.1f} GiB are "
                             "free; lower the rate or the end time, or free space")])
@@ -157,7 +158,7 @@ def temporary_beside(path: Path) -> Path:
     return path.parent / f".{path.name}.{uuid.uuid4().hex[:12]}.part"
 
 
-def compile_expected(model: str = "A") -> bool:
+def compile_expected(model: str = "rigid_3dof") -> bool:
     """Whether the next run of ``model`` compiles the integration kernel (no compiled version in
     this process and none in numba's on-disk cache), so that a first run can say why it waits."""
     return not is_compiled(get_model(model).tag)
@@ -292,7 +293,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
 
     # Progress points (returns that end no step); without a progress report the kernel returns
     # only to have its buffers emptied and at the whirl check (each return costs ~10 µs).
-    returns = (np.linspace(0.0, t_end, cfg.solver.segments + 1)[1:] if progress
+    returns = (np.linspace(0.0, t_end, cfg.output.progress_segments + 1)[1:] if progress
                else np.empty(0))
     check_t = cfg.stop.whirl_check_time_s
     check = cfg.stop.stop_on_backward_whirl and check_t < t_end
@@ -381,7 +382,7 @@ def _backward_at_check(cfg: Config, read, stats: np.ndarray) -> bool:
     """The paper's stop rule at the check time: the whirl verdict over the check window, at
     every AB that has touched, against ``stop.backward_whirl_rule``. ``read(name, i0, i1)``
     gives a state's samples; only the window and the whirl filter's reach are read."""
-    dt_out = 1.0 / cfg.solver.output_rate_hz
+    dt_out = 1.0 / cfg.output.rate_hz
     t1 = cfg.stop.whirl_check_time_s
     t0 = t1 - cfg.stop.whirl_check_window_s
     i0 = max(int(np.floor((t0 - 0.5 * filter_length_s(cfg)) / dt_out)) - 3, 0)

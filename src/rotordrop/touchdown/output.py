@@ -97,7 +97,7 @@ def _columns(model: str, n_st: int) -> tuple[Column, ...]:
     # it was a tenth of a 50 ms run's time). Its attribute dicts are shared: read, not changed.
     from ..models.rigid_5dof import layout as LB
 
-    model_b = model == "B"
+    model_b = model == "rigid_5dof"
     out: list[Column] = []
 
     def add(fields, source):
@@ -268,7 +268,7 @@ class MemorySink:
         data: dict[str, Any] = {
             c.name: (c.dims, joined(self._parts.pop(c.name), c.dtype, c.station), dict(c.attrs))
             for c in self.cols}
-        if self.cfg.solver.contact_log:
+        if self.cfg.output.contact_log:
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
                 data[name] = ("contact", joined(self._log[name], "i1" if j == S.LG_CH else "f8"),
                               log_attrs(j, unit, long))
@@ -327,7 +327,7 @@ class FileSink:
             f.create_variable(c.name, c.dims, c.dtype,
                               chunks=(rows, n_st) if c.station else (rows,),
                               **comp).attrs.update(c.attrs)
-        if cfg.solver.contact_log:
+        if cfg.output.contact_log:
             f.dimensions["contact"] = None
             for j, (name, unit, long) in enumerate(L.LOG_FIELDS):
                 f.create_variable(name, ("contact",), "i1" if j == S.LG_CH else "f8",
@@ -347,7 +347,7 @@ class FileSink:
         self.n = n1
 
     def append_log(self, values: dict[str, np.ndarray]) -> None:
-        if not self.cfg.solver.contact_log:
+        if not self.cfg.output.contact_log:
             return
         m = next(iter(values.values())).shape[0]
         n0, n1 = self.n_log, self.n_log + m
@@ -361,7 +361,7 @@ class FileSink:
         return np.asarray(self._f.variables[name][i0:i1])
 
     def finish(self) -> Path:
-        if self.cfg.solver.contact_log and self.n_log == 0:
+        if self.cfg.output.contact_log and self.n_log == 0:
             for name, _, _ in L.LOG_FIELDS:
                 self.digests.update(name, np.zeros(0, dtype=self._f.variables[name].dtype))
         n_planned = self._f.dimensions["time"].size

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import Config, stations
+from ..config_v1 import shown_key
 from ..models import get_packer
 from ..models.common import layout as L
 from ..solver import layout as S
@@ -58,13 +59,13 @@ def initial_contact_problems(cfg: Config) -> list[tuple[str, object, str]]:
             name = "the AB" if len(sts) == 1 else f"the {st.name} AB"
             c = st.clearance_m
             value = {"x_m": s.x_m, "y_m": s.y_m}
-            if cfg.model == "B":
+            if cfg.model == "rigid_5dof":
                 value |= {"tilt_x_rad": s.tilt_x_rad, "tilt_y_rad": s.tilt_y_rad}
             out.append(("initial_state", value, f"the rotor starts inside {name}: its AB point "
                         f"lies beyond the radial clearance {c:.6g} m{hint}"))
     if flags.get("axial_contact") == 1:
         out.append(("initial_state.z_m", s.z_m, f"must be >= -axial_gap_m = "
-                    f"{-cfg.geometry.axial_gap_m:.6g} m (the end face){hint}"))
+                    f"{-cfg.machine.axial.gap_m:.6g} m (the end face){hint}"))
     return out
 
 
@@ -79,7 +80,7 @@ MIN_SAMPLES_PER_WHIRL_FILTER = 10
 
 def n_output_samples(cfg: Config) -> int:
     """Rows of the output arrays: every sample time k/rate up to t_end, and one to spare."""
-    return int(np.floor(cfg.stop.t_end_s * cfg.solver.output_rate_hz + 1e-9)) + 2
+    return int(np.floor(cfg.stop.t_end_s * cfg.output.rate_hz + 1e-9)) + 2
 
 
 def output_plan_problems(cfg: Config) -> list[tuple[str, object, str]]:
@@ -87,18 +88,18 @@ def output_plan_problems(cfg: Config) -> list[tuple[str, object, str]]:
     metrics it feeds."""
     from .whirl import filter_length_s
 
-    rate = cfg.solver.output_rate_hz
+    rate = cfg.output.rate_hz
     n_out = n_output_samples(cfg)
     columns = len(state_fields(cfg)) + L.N_OBS + len(mode_fields(cfg)) + L.N_PEAK
     need = n_out * columns * 8
     out: list[tuple[str, object, str]] = []
     if need > MAX_OUTPUT_BYTES:
-        out.append(("solver.output_rate_hz", rate, f"with stop.t_end_s = {cfg.stop.t_end_s:g} s "
+        out.append((shown_key(cfg, "output.rate_hz"), rate, f"with stop.t_end_s = {cfg.stop.t_end_s:g} s "
                     f"the output would hold {need / 1024**3:.1f} GiB of samples (at most "
                     f"{MAX_OUTPUT_BYTES / 1024**3:.0f} GiB); lower the rate or the end time"))
     min_rate = MIN_SAMPLES_PER_WHIRL_FILTER / filter_length_s(cfg)
     if rate < min_rate:
-        out.append(("solver.output_rate_hz", rate, f"must be >= {min_rate:.4g} Hz: the whirl "
+        out.append((shown_key(cfg, "output.rate_hz"), rate, f"must be >= {min_rate:.4g} Hz: the whirl "
                     f"verdict averages over {filter_length_s(cfg) * 1e3:.3g} ms (one spin period) "
                     f"and needs {MIN_SAMPLES_PER_WHIRL_FILTER} samples in it"))
     return out
@@ -114,14 +115,14 @@ def solver_vector(cfg: Config) -> np.ndarray:
     return S.solver_vector(
         rtol=sv.rtol, h_max_free=sv.max_step_free_s, h_max_contact=sv.max_step_contact_s,
         contact_fraction=sv.contact_period_fraction, h_min=sv.min_step_s,
-        max_steps=sv.max_steps, output_dt=1.0 / sv.output_rate_hz,
+        max_steps=sv.max_steps, output_dt=1.0 / cfg.output.rate_hz,
         stick_velocity=sv.stick_velocity_m_s, n_error_states=n_error_states(cfg),
         force_stop=np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N,
         stop_out_of_validity=cfg.stop.stop_out_of_validity)
 
 
 def initial_mode(y: np.ndarray, p: np.ndarray, inner_ring_speed: float,
-                 model: str = "A") -> np.ndarray:
+                 model: str = "rigid_3dof") -> np.ndarray:
     """Contact flags from geometry; ring stuck if at rest, else rotating its way."""
     return get_packer(model).initial_mode(y, p, inner_ring_speed)
 

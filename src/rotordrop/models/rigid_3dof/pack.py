@@ -23,30 +23,32 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
 
     ``with_bearings=False`` leaves the bearing row blocks (Hertz and Sjövall constants) at zero:
     enough for the geometry (the contact flags at the start), and much cheaper to build."""
-    r = cfg.rotor
-    ab = cfg.auxiliary_bearing
+    m = cfg.machine
+    r = m.rotor
+    st = m.stations[0]
+    ab = st.bearing
     p = np.zeros(L.N_PARAM_BASE + ROW_SIZE)
-    l2 = r.bearing_distance_m**2
+    l2 = st.height_m**2
     p[L.P_M_E] = r.transverse_inertia_kg_m2 / l2
     p[L.P_GYRO] = r.polar_inertia_kg_m2 / l2
     p[L.P_MASS] = r.mass_kg
     p[L.P_JP] = r.polar_inertia_kg_m2
     p[L.P_R_J] = 0.5 * r.journal_diameter_m
-    p[L.P_R_I] = 0.5 * cfg.inner_ring_bore_m
-    p[L.P_R_E] = cfg.face_radius_m
-    p[L.P_CLEAR] = cfg.geometry.radial_clearance_m
-    p[L.P_GAP_A] = cfg.geometry.axial_gap_m
+    p[L.P_R_I] = 0.5 * (r.journal_diameter_m + 2.0 * st.radial_clearance_m)  # d_i/2
+    p[L.P_R_E] = m.face_radius_m
+    p[L.P_CLEAR] = st.radial_clearance_m
+    p[L.P_GAP_A] = m.axial.gap_m
     p[L.P_U] = r.unbalance_kg_m
     p[L.P_U_PHASE] = r.unbalance_phase_rad
-    p[L.P_GRAV] = cfg.gravity_m_s2
-    p[L.P_MU] = cfg.friction.coefficient
-    p[L.P_MU_S] = cfg.friction.mu_s
-    p[L.P_C_D] = cfg.damping.coefficient_s
+    p[L.P_GRAV] = m.gravity_m_s2
+    p[L.P_MU] = st.friction_coefficient
+    p[L.P_MU_S] = st.mu_s
+    p[L.P_C_D] = st.damping_coefficient_s
     p[L.P_CTF] = ab.friction_torque_coefficient
     p[L.P_J_IR] = ab.ring_inertia_kg_m2
     p[L.P_BREAKAWAY] = ab.breakaway_torque_factor
-    p[L.P_FACE_LATERAL] = 1.0 if cfg.friction.end_face == "lateral" else 0.0
-    p[L.P_AXIAL_LITERAL] = 1.0 if cfg.friction.axial == "literal" else 0.0
+    p[L.P_FACE_LATERAL] = 1.0 if m.axial.end_face_friction == "lateral" else 0.0
+    p[L.P_AXIAL_LITERAL] = 1.0 if m.axial.cylinder_friction == "literal" else 0.0
     p[L.P_PAIR] = 1.0 if ab.arrangement == "duplex_db" else 0.0
     p[L.P_HYST] = cfg.solver.stick_hysteresis
     p[L.P_TAU_B] = cfg.solver.baumgarte_time_s

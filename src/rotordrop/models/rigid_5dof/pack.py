@@ -23,7 +23,8 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     """Model B's parameter vector: station k's bearing row block at ``PB_ROW + k ROW_SIZE``.
 
     A lower AB switched off keeps its slots, filled with the upper AB's values (inactive)."""
-    r = cfg.rotor
+    m = cfg.machine
+    r = m.rotor
     sts = stations(cfg)
     p = np.zeros(LB.N_PARAM_BASE_B + LB.N_ST * ROW_SIZE)
     p[LB.PB_MASS] = r.mass_kg
@@ -31,28 +32,29 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     p[LB.PB_JP] = r.polar_inertia_kg_m2
     p[LB.PB_LOWER_ON] = 1.0 if len(sts) == 2 else 0.0
     p[LB.PB_COM_FIXED] = 1.0 if r.center_of_mass_fixed else 0.0
-    p[LB.PB_AXIAL_AT] = 1.0 if cfg.geometry.axial_bearing == "lower" else 0.0
+    p[LB.PB_AXIAL_AT] = float(m.axial_station)
     p[LB.PB_R_J] = 0.5 * r.journal_diameter_m
-    p[LB.PB_R_E] = cfg.face_radius_m
-    p[LB.PB_GAP_A] = cfg.geometry.axial_gap_m
+    p[LB.PB_R_E] = m.face_radius_m
+    p[LB.PB_GAP_A] = m.axial.gap_m
     p[LB.PB_E_STATIC] = r.static_unbalance_kg_m
     p[LB.PB_COS_STATIC] = np.cos(r.static_unbalance_phase_rad)
     p[LB.PB_SIN_STATIC] = np.sin(r.static_unbalance_phase_rad)
-    p[LB.PB_U_COUPLE] = r.couple_unbalance
+    p[LB.PB_U_COUPLE] = m.couple_unbalance
     p[LB.PB_COS_COUPLE] = np.cos(r.couple_phase)
     p[LB.PB_SIN_COUPLE] = np.sin(r.couple_phase)
-    p[LB.PB_GRAV] = cfg.gravity_m_s2
-    p[LB.PB_AXIAL_LITERAL] = 1.0 if cfg.friction.axial == "literal" else 0.0
+    p[LB.PB_GRAV] = m.gravity_m_s2
+    p[LB.PB_AXIAL_LITERAL] = 1.0 if m.axial.cylinder_friction == "literal" else 0.0
     p[LB.PB_HYST] = cfg.solver.stick_hysteresis
     p[LB.PB_TAU_B] = cfg.solver.baumgarte_time_s
     for k in range(LB.N_ST):
         st = sts[min(k, len(sts) - 1)]
         ab = st.bearing
-        # The upper AB's bore as the case states it (d_R + 2c)/2; a later one's from its own c.
-        p[LB.PB_R_I_K[k]] = (0.5 * cfg.inner_ring_bore_m if k == 0
+        # The bore radius d_i/2: the first station's as (d_R + 2c)/2, a later one's as
+        # d_R/2 + c (the two round differently; kept so that results stay bit-identical).
+        p[LB.PB_R_I_K[k]] = (0.5 * (r.journal_diameter_m + 2.0 * st.clearance_m) if k == 0
                              else 0.5 * r.journal_diameter_m + st.clearance_m)
-        p[LB.PB_H_K[k]] = (r.bearing_distance_m if k == 0
-                           else -(r.lower_bearing_distance_m or r.bearing_distance_m))
+        # A station switched off sits mirrored below (its slot is inactive).
+        p[LB.PB_H_K[k]] = st.height_m if k < len(sts) else -sts[0].height_m
         p[LB.PB_CLEAR_K[k]] = st.clearance_m
         p[LB.PB_MU_K[k]] = st.mu
         p[LB.PB_MU_S_K[k]] = st.mu_s
@@ -97,7 +99,7 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
     atol[[LB.B_X0, LB.B_Y0, LB.B_Z]] = sv.atol_position_m
     atol[[LB.B_VX0, LB.B_VY0, LB.B_VZ]] = sv.atol_velocity_m_s
     # Tilts: the position tolerance over the AB lever arm.
-    lever = cfg.rotor.bearing_distance_m
+    lever = cfg.machine.stations[0].height_m
     atol[[LB.B_PX, LB.B_PY]] = sv.atol_position_m / lever
     atol[[LB.B_WX, LB.B_WY]] = sv.atol_velocity_m_s / lever
     atol[[LB.B_TH, *LB.B_BE_K]] = sv.atol_angle_rad

@@ -1,0 +1,75 @@
+"""What rotordrop wrote before schema 2 (968aa93, kept in ``data/``) still works: its run file
+loads with its case upgraded and its numbers unchanged, and its study resumes without running
+a finished case again."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import xarray as xr
+
+import rotordrop as rd
+from rotordrop.analysis.invariants import check_invariants
+from rotordrop.analysis.metrics import touchdown_metrics
+from rotordrop.runfile import load_result
+from rotordrop.sweep import SweepSpec, sweep
+
+DATA = Path(__file__).parent / "data"
+CTF1 = "auxiliary_bearing.friction_torque_coefficient"
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return a == b
+
+
+def test_a_schema_1_run_file_loads_with_its_case_upgraded():
+    path = DATA / "runfiles" / "model_b_schema1.nc"
+    res = load_result(path)
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as raw:
+            stored = json.loads(raw.attrs["config_json"])
+        assert stored["schema_version"] == 1 and "lower_bearing" in stored
+        cfg = res.config
+        assert cfg.schema_version == 2 and cfg.model == "rigid_5dof"
+        assert [(s.name, s.radial_clearance_m) for s in cfg.machine.stations] == [
+            ("upper", 1.9e-4), ("lower", 2.0e-4)]
+        # the case it was run with, built today from the same schema-1 keys
+        assert cfg == rd.load_preset("sun2021_b").with_overrides(
+            {"stop.t_end_s": 0.02, "solver.output_rate_hz": 2000.0,
+             "lower_bearing.radial_clearance_m": 2.0e-4})
+        fresh = touchdown_metrics(res.dataset, cfg, res.stats)
+        shared = [k for k in fresh if k in res.summary]
+        assert len(shared) > 40
+        differ = [k for k in shared if not _same(fresh[k], res.summary[k])]
+        assert not differ, {k: (res.summary[k], fresh[k]) for k in differ}
+        assert check_invariants(res.dataset, cfg, res.summary, res.stats) == []
+    finally:
+        res.close()
+
+
+def test_a_schema_1_study_resumes_without_running_a_case(tmp_path):
+    out = tmp_path / "study"
+    shutil.copytree(DATA / "studies" / "study_schema1", out)
+    manifest = json.loads((out / "sweep.json").read_text())
+    assert manifest["base_config"]["schema_version"] == 1
+    base = rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.01})
+
+    def never(*args, **kwargs):
+        raise AssertionError("a finished case was run again")
+
+    res = sweep(base, SweepSpec(grid={CTF1: [0.1, 2.0]}), workers=1, out_dir=out, resume=True,
+                write_runs=False, runner=never)
+    assert (res.n_run, res.n_skipped, res.n_failed) == (0, 2, 0)
+    assert sorted(res.table[CTF1]) == [0.1, 2.0]
+    # the same study asked for in schema-2 keys is the same study
+    key2 = "machine.stations.upper.bearing.friction_torque_coefficient"
+    res2 = sweep(base, SweepSpec(grid={key2: [0.1, 2.0]}), workers=1, out_dir=tmp_path / "new",
+                 write_runs=False)
+    assert sorted(res2.table["case_id"]) == sorted(res.table["case_id"])

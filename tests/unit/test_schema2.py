@@ -1,0 +1,178 @@
+"""Schema 2 of the case files (the machine as rotor + named stations, one class per model) and
+its compatibility with schema 1: files, keys, case ids and messages."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pytest
+
+import rotordrop as rd
+from rotordrop.casefile import ConfigError, config_from_data, config_to_toml
+from rotordrop.cases import build_config
+from rotordrop.config import Config, stations
+from rotordrop.config_v1 import ConfigV1, downgrade, upgrade
+from rotordrop.presets import available_presets
+from rotordrop.sweep.spec import case_id_of
+
+ROOT = Path(__file__).parents[2]
+SCHEMA1_FILES = ROOT / "tests" / "regression" / "data" / "casefiles_schema1"
+CTF1 = "auxiliary_bearing.friction_torque_coefficient"
+
+
+@pytest.mark.parametrize("name", available_presets())
+def test_every_preset_goes_to_schema_2_and_back_unchanged(name):
+    from rotordrop.presets import _module
+
+    v1 = ConfigV1.model_validate(_module(name).parameters())
+    cfg = Config.model_validate(upgrade(v1))
+    assert cfg == rd.load_preset(name)
+    assert downgrade(cfg) == v1.model_dump(mode="python")
+
+
+# Ids computed by rotordrop 968aa93 (schema 1): a study begun then resumes today.
+IDS_BEFORE_SCHEMA_2 = [
+    ("sun2021", {}, "d03808a15b76fc09"),
+    ("sun2021", {CTF1: 2.0, "stop.t_end_s": 0.3}, "2f5442dddf765b50"),
+    ("sun2021_b", {}, "5e327949b55b2e04"),
+    ("sun2021_b", {"lower_bearing.radial_clearance_m": 2.5e-4, "geometry.axial_bearing": "lower",
+                   "friction.coefficient": 0.2}, "c5121477c7d13963"),
+    ("sun2021_calibrated", {}, "b19800a9d88606fb"),
+]
+
+
+@pytest.mark.parametrize(("name", "over", "case_id"), IDS_BEFORE_SCHEMA_2)
+def test_case_ids_are_those_of_schema_1(name, over, case_id):
+    assert case_id_of(rd.load_preset(name).with_overrides(over)) == case_id
+
+
+def test_the_id_covers_only_what_changes_the_numbers():
+    base = rd.load_preset("sun2021_b")
+    same = base.with_overrides({"output.progress_segments": 7, "output.contact_log": False,
+                                "output.in_memory_mb": 1.0, "name": "other",
+                                "analysis.final_window_s": 0.1})
+    assert case_id_of(same) == case_id_of(base)
+    for key, value in [("output.rate_hz", 20_000.0), ("machine.stations.lower.height_m", -0.5),
+                       ("stop.t_end_s", 1.0), ("solver.rtol", 1e-7)]:
+        assert case_id_of(base.with_overrides({key: value})) != case_id_of(base), key
+
+
+@pytest.mark.parametrize("path", sorted(SCHEMA1_FILES.glob("*.toml")), ids=lambda p: p.name)
+def test_schema_1_files_load_as_their_schema_2_rewrites(path):
+    """The repo's examples as they were written in schema 1 (kept here), and as they are now."""
+    from rotordrop.casefile import read_case_file, split_study_sections
+
+    old, _ = split_study_sections(read_case_file(path))
+    new, _ = split_study_sections(read_case_file(ROOT / "examples" / path.name))
+    assert "machine" not in old and new["schema_version"] == 2
+    assert build_config(old) == build_config(new)
+
+
+def test_schema_2_file_and_the_same_case_in_schema_1_keys():
+    text = """
+schema_version = 2
+preset = "sun2021_b"
+[[machine.stations]]
+name = "upper"
+[[machine.stations]]
+name = "lower"
+height_m = "-500 mm"
+radial_clearance_m = "0.25 mm"
+friction_coefficient = 0.2
+[machine.stations.bearing]
+friction_torque_coefficient = 1.5
+[machine.axial]
+station = "lower"
+"""
+    cfg = build_config(tomllib.loads(text))
+    ref = rd.load_preset("sun2021_b").with_overrides({
+        "rotor.lower_bearing_distance_m": 0.5, "lower_bearing.radial_clearance_m": 2.5e-4,
+        "lower_bearing.friction_coefficient": 0.2, "geometry.axial_bearing": "lower",
+        # schema 1's face radius, unset, was the upper AB's bore; schema 2's is the carrying one's
+        "geometry.face_radius_m": 0.5 * (0.1 + 2 * 2.5e-4),
+        "lower_bearing.auxiliary_bearing": {**rd.load_preset("sun2021_b").machine.stations[0]
+                                            .bearing.model_dump(), "friction_torque_coefficient": 1.5},
+    })
+    assert cfg.machine.axial.face_radius_m is None and cfg.machine.face_radius_m == 0.05025
+    assert cfg.with_overrides({"machine.axial.face_radius_m": 0.05025}) == ref
+    # the lower station's bearing is the preset's, merged by the station's name
+    assert cfg.machine.stations[1].bearing.row == cfg.machine.stations[0].bearing.row
+    back = build_config(tomllib.loads(config_to_toml(cfg)))
+    assert back == cfg
+
+
+def test_keys_of_both_schemas_and_every_station():
+    base = rd.load_preset("sun2021_b")
+    a = base.with_overrides({"friction.coefficient": 0.3})  # schema 1: both (the lower repeats it)
+    b = base.with_overrides({"machine.stations.*.friction_coefficient": 0.3})
+    c = base.with_overrides({"machine.stations.0.friction_coefficient": 0.3,
+                             "machine.stations.lower.friction_coefficient": 0.3})
+    assert a == b == c
+    only = base.with_overrides({"machine.stations.upper.friction_coefficient": 0.3})
+    assert [s.mu for s in stations(only)] == [0.3, 0.1]
+    # a schema-1 key of the upper AB leaves a lower station that differs alone
+    d = only.with_overrides({"friction.coefficient": 0.4})
+    assert [s.mu for s in stations(d)] == [0.4, 0.1]
+
+
+def test_station_names_are_the_users_everywhere():
+    cfg = rd.load_preset("sun2021_b").with_overrides({
+        "machine.stations.upper.name": "drive_end", "machine.stations.lower.name": "free_end",
+        "stop.t_end_s": 0.01})
+    assert [s.name for s in stations(cfg)] == ["drive_end", "free_end"]
+    again = cfg.with_overrides({CTF1: 0.5})  # a schema-1 key keeps the names
+    assert [s.name for s in again.machine.stations] == ["drive_end", "free_end"]
+    assert again.machine.stations[1].bearing.friction_torque_coefficient == 0.5
+    res = rd.simulate(cfg)
+    assert list(res.dataset.station.values) == ["drive_end", "free_end"]
+    assert "free_end_max_normal_force_N" in res.summary
+
+
+@pytest.mark.parametrize(("over", "key", "text"), [
+    ({"machine.stations.lower.radial_clearance_m": -1.0}, "machine.stations.lower.radial_clearance_m",
+     "must be > 0 m"),
+    ({"geometry.radial_clearance_m": -1.0}, "geometry.radial_clearance_m", "must be > 0 m"),
+    ({"machine.stations.middle.radial_clearance_m": 1e-4}, "machine.stations.middle", "upper, lower"),
+    ({"machine.stations.upper.radial_clearence_m": 1e-4}, "radial_clearence_m", "did you mean"),
+    ({"machine.model": "C"}, "machine.model", "rigid_3dof (or A), rigid_5dof (or B)"),
+    ({"machine.axial.station": "middle"}, "machine", "no such station"),
+    ({"machine.stations.lower.name": "upper"}, "machine", "given 2 times"),
+    ({"machine.stations.lower.height_m": 0.3}, "machine", "below the centre of mass"),
+    ({"machine.stations.upper.name": "Upper AB"}, "machine.stations.0.name", "should match"),
+    ({"machine.stations.upper.static_friction_coefficient": 0.05},
+     "machine.stations.upper", "must be >= friction_coefficient"),
+])
+def test_a_bad_value_names_the_key_as_given(over, key, text):
+    with pytest.raises(ConfigError) as err:
+        rd.load_preset("sun2021_b").with_overrides(over)
+    assert key in str(err.value) and text in str(err.value)
+
+
+def test_model_rigid_3dof_takes_one_station():
+    data = rd.load_preset("sun2021_b").model_dump(mode="python")
+    data["machine"]["model"] = "A"
+    with pytest.raises(ConfigError) as err:
+        config_from_data(data)
+    # model rigid_3dof has neither a second station nor the free rotor's unbalances
+    assert "machine.stations" in str(err.value)
+    assert "machine.rotor.static_unbalance_kg_m" in str(err.value) and "unknown key" in str(err.value)
+    data["machine"]["stations"] = data["machine"]["stations"][:1]
+    data["machine"]["rotor"] = rd.load_preset("sun2021").machine.rotor.model_dump()
+    assert config_from_data(data).model == "rigid_3dof"  # the paper's letter is accepted
+
+
+def test_a_schema_1_file_error_names_the_schema_1_key():
+    with pytest.raises(ConfigError, match=r"lower_bearing\.radial_clearance_m = -1"):
+        build_config({"preset": "sun2021_b", "lower_bearing": {"radial_clearance_m": -1}})
+    with pytest.raises(ConfigError, match="schema_version"):
+        build_config({"preset": "sun2021", "schema_version": 3})
+
+
+def test_json_schema_tells_the_models_apart():
+    from rotordrop.schema import case_json_schema
+
+    schema = case_json_schema()
+    machine = schema["properties"]["machine"]
+    assert machine["discriminator"]["propertyName"] == "model"
+    assert set(machine["discriminator"]["mapping"]) == {"rigid_3dof", "rigid_5dof"}
