@@ -192,8 +192,12 @@ def problems_from_validation(exc: ValidationError, prefix: str = "",
     """Rewrite pydantic's errors as (dotted key, value, what is allowed); ``root`` is the model
     the locations start from, ``data`` what was validated (to name a station by its name)."""
     out = []
-    for err in exc.errors(include_url=False):
+    errors = exc.errors(include_url=False)
+    for err in errors:
         raw = tuple(err["loc"])
+        if err["type"] == "too_short" and any(
+                len(e["loc"]) > len(raw) and tuple(e["loc"][: len(raw)]) == raw for e in errors):
+            continue  # a list whose bad items were left out (they have their own messages)
         loc = tuple(_user_loc(raw, root, data))
         key = prefix + ".".join(loc) if loc else prefix.rstrip(".") or "(case)"
         value = err.get("input", _MISSING)
@@ -209,6 +213,14 @@ def problems_from_validation(exc: ValidationError, prefix: str = "",
             value = err["ctx"].get("tag", _MISSING)
             msg = ("unknown model; allowed: " if kind == "union_tag_invalid" else "required: ") + (
                 "rigid_3dof (or A), rigid_5dof (or B)")
+        elif kind in ("too_long", "too_short") and isinstance(value, (list, tuple)):
+            names = [x.get("name", i) if isinstance(x, dict) else x for i, x in enumerate(value)]
+            value = names if all(isinstance(x, dict) for x in value) else value
+            ctx = err.get("ctx", {})
+            limit = (f"at most {ctx.get('max_length')}" if kind == "too_long"
+                     else f"at least {ctx.get('min_length')}")
+            msg = f"{len(names)} given; allowed: {limit}" + (
+                " (this model's stations)" if loc[-1:] == ("stations",) else "")
         elif kind in _BOUNDS:
             msg = f"must be {_BOUNDS[kind]} {_limit_text(loc[-1] if loc else '', err['ctx'])}"
         elif kind in ("finite_number",):
@@ -331,14 +343,46 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],
     """Set dotted keys in a case tree, values converted to SI (unit strings allowed); the
     problems (unknown key, bad unit) instead of an exception, so all are reported at once."""
     problems = []
-    for key, value in overrides.items():
+    # A change of model first: the other keys may be ones only the new model has.
+    for key, value in sorted(overrides.items(), key=lambda kv: kv[0] != "machine.model"):
         try:
             set_dotted(data, key, to_si(key, value))
+            if key == "machine.model" and root is Config:
+                _reshape_machine(data["machine"])
         except UnitError as exc:
             problems.append((exc.key, exc.value, str(exc).split(": ", 1)[1]))
         except KeyError:
             problems.append((key, value, unknown_dotted_key_text(key, root, data)))
+    if "machine.model" in overrides and root is Config and isinstance(data.get("machine"), dict):
+        _reshape_machine(data["machine"])  # again: a key set back to its default goes too
     return problems
+
+
+def _reshape_machine(machine: dict[str, Any]) -> None:
+    """A machine's content after its ``model`` was changed: the new model's defaults filled in
+    where a key is missing, and keys the new model lacks dropped where they hold the old
+    model's default (a value set on purpose stays, and is refused as an unknown key)."""
+    from .config import MODEL_ALIASES, Rigid3DOFMachine, Rigid5DOFMachine
+
+    classes = {_tag_of(c): c for c in (Rigid3DOFMachine, Rigid5DOFMachine)}
+    new = classes.get(MODEL_ALIASES.get(machine.get("model"), machine.get("model")))
+    if new is None:
+        return
+    rotor = machine.get("rotor")
+    if not isinstance(rotor, dict):
+        return
+    fields = new.model_fields["rotor"].annotation.model_fields
+    defaults = {}
+    for c in classes.values():
+        for name, f in c.model_fields["rotor"].annotation.model_fields.items():
+            if not f.is_required():
+                defaults[name] = f.default
+    for name in list(rotor):
+        if name not in fields and name in defaults and rotor[name] == defaults[name]:
+            del rotor[name]
+    for name, f in fields.items():
+        if name not in rotor and not f.is_required():
+            rotor[name] = f.default
 
 
 # Sections of a case file that describe a study of the case, read by their own commands

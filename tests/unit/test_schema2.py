@@ -176,3 +176,28 @@ def test_json_schema_tells_the_models_apart():
     machine = schema["properties"]["machine"]
     assert machine["discriminator"]["propertyName"] == "model"
     assert set(machine["discriminator"]["mapping"]) == {"rigid_3dof", "rigid_5dof"}
+
+
+def test_a_bad_station_value_is_one_message():
+    """pydantic also reports the station list as too short once its bad item is left out; the
+    message is the item's alone."""
+    with pytest.raises(ConfigError) as err:
+        rd.load_preset("sun2021").with_overrides({
+            "machine.rotor.mass_kg": 0, "machine.stations.upper.bearing.row.contact_angle_rad": "95 deg"})
+    assert [p[0] for p in err.value.problems] == [
+        "machine.rotor.mass_kg", "machine.stations.upper.bearing.row.contact_angle_rad"]
+
+
+def test_a_change_of_model_takes_the_new_models_keys():
+    base = rd.load_preset("sun2021")
+    v2 = base.with_overrides({"machine.rotor.center_of_mass_fixed": True, "machine.model": "B"})
+    v1 = base.with_overrides({"model": "B", "rotor.center_of_mass_fixed": True})
+    assert v2 == v1 and v2.machine.rotor.center_of_mass_fixed
+    # back to model A: the free rotor's keys at their defaults go; set ones are refused, loudly
+    assert v1.with_overrides({"machine.model": "A", "machine.rotor.center_of_mass_fixed": False}
+                             ) == base
+    with pytest.raises(ConfigError) as err:
+        rd.load_preset("sun2021_b").with_overrides({"machine.model": "A"})
+    text = str(err.value)
+    assert "machine.rotor.static_unbalance_kg_m = 0.005: unknown key" in text
+    assert "machine.stations = ['upper', 'lower']: 2 given; allowed: at most 1" in text
