@@ -75,31 +75,42 @@ def _tag_of(model: type[BaseModel]) -> str | None:
     return args[0] if len(args) == 1 and isinstance(args[0], str) else None
 
 
-def _walk(loc: tuple[Any, ...], root: type[BaseModel]) -> tuple[list[type[BaseModel]], bool]:
-    """The pydantic model classes that a location may point into, and whether the next part
-    must name a list item: more than one class inside a union (the machines) until a part
-    names one of them by its tag; a part after a list names an item (a station by name or
-    index)."""
+def _steps(loc: tuple[Any, ...], root: type[BaseModel]):
+    """Walk a location through the schema ``root``, part by part: (part, kind, classes, item
+    next), ``kind`` being "item" (the part names a list item: a station by name or index),
+    "tag" (it names a union member by its tag: no key part of the user's) or "field";
+    ``classes`` the pydantic models it may point into after the part (more than one inside a
+    union until a tag names one); ``item next`` whether the next part names a list item."""
     models: list[type[BaseModel]] = [root]
     item_next = False
-    for part in map(str, loc):
+    for part in loc:
         if item_next:
             item_next = False
+            yield part, "item", models, False
             continue
-        if len(models) > 1 and (tagged := [m for m in models if _tag_of(m) == part]):
+        if len(models) > 1 and (tagged := [m for m in models if _tag_of(m) == str(part)]):
             models = tagged
+            yield part, "tag", models, False
             continue
         nxt: list[type[BaseModel]] = []
         for m in models:
-            field = m.model_fields.get(part)
+            field = m.model_fields.get(str(part))
             if field is not None:
                 found, is_list = _classes(field.annotation)
                 nxt += [c for c in found if c not in nxt]
                 item_next = item_next or is_list
-        if not nxt:
-            return [], False
         models = nxt
-    return models, item_next
+        yield part, "field", models, item_next
+
+
+def _walk(loc: tuple[Any, ...], root: type[BaseModel]) -> tuple[list[type[BaseModel]], bool]:
+    """The pydantic model classes that a location may point into, and whether the next part
+    must name a list item."""
+    step: tuple[Any, str, list[type[BaseModel]], bool] = (None, "field", [root], False)
+    for step in _steps(loc, root):
+        if step[1] == "field" and not step[2]:
+            return [], False
+    return step[2], step[3]
 
 
 def _models_at(loc: tuple[Any, ...], root: type[BaseModel] = Config) -> list[type[BaseModel]]:
@@ -131,12 +142,11 @@ def _user_loc(loc: tuple[Any, ...], root: type[BaseModel], data: Any) -> list[st
     """A pydantic error location as the user's dotted key: a union's tag left out, a list item
     named by its ``name`` where the data gives one."""
     out: list[str] = []
-    models: list[type[BaseModel]] = [root]
     node = data
-    item_next = False
-    for part in loc:
-        if item_next:
-            item_next = False
+    for part, kind, _, _ in _steps(loc, root):
+        if kind == "tag":
+            continue
+        if kind == "item":
             item = node[part] if isinstance(node, (list, tuple)) and isinstance(part, int) and (
                 part < len(node)) else None
             name = item.get("name") if isinstance(item, dict) else None
@@ -144,20 +154,9 @@ def _user_loc(loc: tuple[Any, ...], root: type[BaseModel], data: Any) -> list[st
             good = isinstance(name, str) and re.fullmatch(STATION_NAME_PATTERN, name)
             out.append(name if good else str(part))
             node = item
-            continue
-        if len(models) > 1 and (tagged := [m for m in models if _tag_of(m) == part]):
-            models = tagged
-            continue
-        nxt: list[type[BaseModel]] = []
-        for m in models:
-            field = m.model_fields.get(str(part))
-            if field is not None:
-                found, is_list = _classes(field.annotation)
-                nxt += found
-                item_next = item_next or is_list
-        models = nxt
-        out.append(str(part))
-        node = node.get(part) if isinstance(node, dict) else None
+        else:
+            out.append(str(part))
+            node = node.get(part) if isinstance(node, dict) else None
     return out
 
 
