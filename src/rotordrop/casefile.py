@@ -17,7 +17,14 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .config import SCHEMA_VERSION, STATION_NAME_PATTERN, Config, flatten_dotted, set_dotted
+from .config import (
+    SCHEMA_VERSION,
+    STATION_NAME_PATTERN,
+    Config,
+    flatten_dotted,
+    get_dotted,
+    set_dotted,
+)
 from .config_v1 import SCHEMA_VERSION_1, ConfigV1, upgrade
 from .units import UnitError, si_unit_of, to_si
 
@@ -160,6 +167,7 @@ def _user_loc(loc: tuple[Any, ...], root: type[BaseModel], data: Any) -> list[st
     return out
 
 
+_SUBKEY = re.compile(r"^((?:stations|axial)(?:\.[A-Za-z0-9_*]+)*)(?: = (.+?))?: (.*)$", re.S)
 _BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
            "less_than_equal": "<="}
 
@@ -228,6 +236,16 @@ def problems_from_validation(exc: ValidationError, prefix: str = "",
             msg = msg.removeprefix("Value error, ")
             if isinstance(value, dict):
                 value = _MISSING
+            # A check across a section's fields names the field it concerns first (the
+            # machine's: "stations.lower.height_m = 0.3: …"): the key is that field's.
+            if (m := _SUBKEY.match(msg)) and isinstance(err.get("input"), dict):
+                key, msg = f"{key}.{m[1]}", m[3]
+                try:
+                    value = get_dotted(err["input"], m[1])
+                except KeyError:
+                    value = m[2] if m[2] is not None else _MISSING
+                if isinstance(value, (list, tuple)) and all(isinstance(x, dict) for x in value):
+                    value = [x.get("name") for x in value]
         elif isinstance(value, dict):
             value = _MISSING
         out.append((key, value, msg))
@@ -345,6 +363,8 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],
     # A change of model first: the other keys may be ones only the new model has.
     for key, value in sorted(overrides.items(), key=lambda kv: kv[0] != "machine.model"):
         try:
+            if root is Config:
+                _own_bearing(data, key)
             set_dotted(data, key, to_si(key, value))
             if key == "machine.model" and root is Config:
                 _reshape_machine(data["machine"])
@@ -352,32 +372,41 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],
             problems.append((exc.key, exc.value, str(exc).split(": ", 1)[1]))
         except KeyError:
             problems.append((key, value, unknown_dotted_key_text(key, root, data)))
-    if "machine.model" in overrides and root is Config and isinstance(data.get("machine"), dict):
-        _reshape_machine(data["machine"])  # again: a key set back to its default goes too
     return problems
 
 
+def _own_bearing(data: dict[str, Any], key: str) -> None:
+    """Before a key inside a later station's bearing is set: a station that repeats the first
+    station's bearing gets a copy of it to change (``machine.stations.lower.bearing.row.…``)."""
+    import copy
+
+    parts = key.split(".")
+    if len(parts) < 5 or parts[:2] != ["machine", "stations"] or parts[3] != "bearing":
+        return
+    items = (data.get("machine") or {}).get("stations")
+    if not isinstance(items, (list, tuple)) or not items or not isinstance(items[0], dict):
+        return
+    for i, st in enumerate(items):
+        if i > 0 and isinstance(st, dict) and parts[2] in (st.get("name"), str(i), "*") and (
+                st.get("bearing") is None) and isinstance(items[0].get("bearing"), dict):
+            st["bearing"] = copy.deepcopy(items[0]["bearing"])
+
+
 def _reshape_machine(machine: dict[str, Any]) -> None:
-    """A machine's content after its ``model`` was changed: the new model's defaults filled in
-    where a key is missing, and keys the new model lacks dropped where they hold the old
-    model's default (a value set on purpose stays, and is refused as an unknown key)."""
+    """A machine's content after its ``model`` was changed: the new model's rotor defaults
+    filled in where a key is missing, and the rotor keys only the old model has dropped (the
+    new model has no use for them; its stations are checked as they are)."""
     from .config import MODEL_ALIASES, Rigid3DOFMachine, Rigid5DOFMachine
 
     classes = {_tag_of(c): c for c in (Rigid3DOFMachine, Rigid5DOFMachine)}
     new = classes.get(MODEL_ALIASES.get(machine.get("model"), machine.get("model")))
-    if new is None:
-        return
     rotor = machine.get("rotor")
-    if not isinstance(rotor, dict):
+    if new is None or not isinstance(rotor, dict):
         return
     fields = new.model_fields["rotor"].annotation.model_fields
-    defaults = {}
-    for c in classes.values():
-        for name, f in c.model_fields["rotor"].annotation.model_fields.items():
-            if not f.is_required():
-                defaults[name] = f.default
+    known = {n for c in classes.values() for n in c.model_fields["rotor"].annotation.model_fields}
     for name in list(rotor):
-        if name not in fields and name in defaults and rotor[name] == defaults[name]:
+        if name not in fields and name in known:
             del rotor[name]
     for name, f in fields.items():
         if name not in rotor and not f.is_required():

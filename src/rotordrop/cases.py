@@ -14,6 +14,7 @@ from typing import Any
 from .casefile import (
     ConfigError,
     _deep_merge,
+    _reshape_machine,
     _validate,
     apply_overrides,
     case_schema_version,
@@ -26,18 +27,34 @@ from .overrides import _split, apply_case_overrides
 from .units import UnitError, convert_tree
 
 
-def _merge_case(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
-    """``top`` over ``base`` (schema 2): tables merged key by key; a list of stations given
-    in ``top`` is the case's list, each item merged over the base's station of its name."""
+def _merge_case(base: dict[str, Any], top: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``top`` over ``base`` (schema 2): tables merged key by key; in a list of stations, each
+    item of ``top`` merged over the base's station of its name, a new name added after the
+    base's stations, and one with ``omit = true`` left out of the case. A later station's
+    partial ``bearing`` table is merged over the first station's bearing where its own is
+    unset (it repeats the first's)."""
     out = dict(base)
     for k, v in top.items():
         old = out.get(k)
         if isinstance(v, dict) and isinstance(old, dict):
-            out[k] = _merge_case(old, v)
+            out[k] = _merge_case(old, v, f"{prefix}{k}.")
         elif (isinstance(v, list) and isinstance(old, (list, tuple))
               and all(isinstance(x, dict) for x in (*v, *old))):
-            by_name = {x.get("name"): x for x in old}
-            out[k] = [_merge_case(by_name.get(x.get("name"), {}), x) for x in v]
+            given = {x.get("name"): x for x in v}
+            merged = [_merge_case(x, given.get(x.get("name"), {}), f"{prefix}{k}.{x.get('name')}.")
+                      for x in old]
+            merged += [x for x in v if x.get("name") not in {y.get("name") for y in old}]
+            for x in merged:
+                if not isinstance(x.get("omit", False), bool):
+                    raise ConfigError([(f"{prefix}{k}.{x.get('name')}.omit", x["omit"],
+                                        "must be true or false")])
+            merged = [x for x in merged if not x.pop("omit", False)]
+            first = merged[0].get("bearing") if merged else None
+            for i, x in enumerate(merged[1:], 1):
+                own = next((y.get("bearing") for y in old if y.get("name") == x.get("name")), None)
+                if isinstance(x.get("bearing"), dict) and own is None and isinstance(first, dict):
+                    merged[i] = {**x, "bearing": _deep_merge(first, x["bearing"])}
+            out[k] = merged
         else:
             out[k] = v
     return out
@@ -86,11 +103,15 @@ def build_config(
         data = upgrade(_validate(ConfigV1, data))
     else:
         data = _merge_case(base.model_dump(mode="python") if base is not None else {}, converted)
-    if problems := apply_overrides(data, v2, Config):
-        raise ConfigError(problems)
-    cfg = _validate(Config, data)
-    if v1:
-        cfg = apply_case_overrides(cfg, v1)
+        if base is not None and isinstance(data.get("machine"), dict) and (
+                data["machine"].get("model") != base.machine.model):
+            _reshape_machine(data["machine"])  # the case is of another model than its preset
+    if v1:  # schema-1 keys first, then schema-2 keys, as with_overrides does
+        cfg = apply_case_overrides(_validate(Config, data), {**v1, **v2})
+    else:
+        if problems := apply_overrides(data, v2, Config):
+            raise ConfigError(problems)
+        cfg = _validate(Config, data)
     from .touchdown.pack import initial_contact_problems, output_plan_problems
 
     if problems := initial_contact_problems(cfg) + output_plan_problems(cfg):

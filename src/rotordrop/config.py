@@ -147,33 +147,39 @@ class AuxiliaryBearingConfig(_Section):
 
 
 class StationConfig(_Section):
-    """One auxiliary-bearing station: where it sits, its bearing, gap, friction and damping."""
+    """One auxiliary-bearing station: where it sits, its bearing, gap, friction and damping.
+
+    A later station may leave its bearing, gap, friction and damping unset: it then repeats the
+    first station's (and its μ_s the first's μ_s while its μ is the first's too)."""
 
     name: str = Field(pattern=STATION_NAME_PATTERN, description="the station's name in run "
                       "files, summaries and keys (lower-case letters, digits, _)")
     height_m: float = Field(description="signed distance of the AB plane above the centre of "
                             "mass (negative: below)")
-    bearing: AuxiliaryBearingConfig
-    radial_clearance_m: float = Field(gt=0.0, description="radial gap c = (d_i − d_R)/2")
-    friction_coefficient: float = Field(ge=0.0, description="kinetic rotor-ring coefficient μ")
+    bearing: AuxiliaryBearingConfig | None = Field(
+        default=None, description="its bearing, c_Tf and ring inertia; None: the first station's")
+    radial_clearance_m: float | None = Field(
+        default=None, gt=0.0, description="radial gap c = (d_i − d_R)/2; None: the first "
+        "station's")
+    friction_coefficient: float | None = Field(
+        default=None, ge=0.0, description="kinetic rotor-ring coefficient μ; None: the first "
+        "station's")
     static_friction_coefficient: float | None = Field(
-        default=None, ge=0.0, description="μ_s ≥ μ; None means μ_s = μ (the paper's single μ)"
-    )
-    damping_coefficient_s: float = Field(
-        ge=0.0, description="contact damping factor c_d: c = c_d · k_lin (Sopanen & Mikkola 2003)")
-
-    @model_validator(mode="after")
-    def _static_not_below_kinetic(self) -> StationConfig:
-        mu_s = self.static_friction_coefficient
-        if mu_s is not None and mu_s < self.friction_coefficient:
-            raise ValueError(f"static_friction_coefficient ({mu_s}) must be >= "
-                             f"friction_coefficient ({self.friction_coefficient})")
-        return self
+        default=None, ge=0.0, description="μ_s ≥ μ; None means μ_s = μ (the paper's single μ), "
+        "or the first station's μ_s where μ is the first station's too")
+    damping_coefficient_s: float | None = Field(
+        default=None, ge=0.0, description="contact damping factor c_d: c = c_d · k_lin (Sopanen & "
+        "Mikkola 2003); None: the first station's")
 
     @property
     def mu_s(self) -> float:
+        """μ_s of a complete station (see ``_Machine.resolved_stations``)."""
         s = self.static_friction_coefficient
         return self.friction_coefficient if s is None else s
+
+
+# What a later station may leave to the first station's value.
+INHERITED = ("bearing", "radial_clearance_m", "friction_coefficient", "damping_coefficient_s")
 
 
 class AxialConfig(_Section):
@@ -185,7 +191,8 @@ class AxialConfig(_Section):
     gap_m: float = Field(gt=0.0, description="axial gap g_a to the inner-ring end face")
     face_radius_m: float | None = Field(
         default=None, gt=0.0, description="mean radius R_e of the end-face annulus; None: half "
-        "the bore d_i of that station")
+        "the first station's bore d_i (schema 1's default, kept so that a case means the same "
+        "in both schemas)")
     end_face_friction: Literal["torque", "lateral"] = Field(
         default="torque",
         description="end-face friction as a pure torque with slip R_e(Ω − β̇) (default), or the "
@@ -216,10 +223,32 @@ class _Machine(_Frozen):
             if names.count(n) > 1:
                 raise ValueError(f"stations: the name {n!r} is given {names.count(n)} times (each "
                                  "station needs its own)")
+        first = self.stations[0]
+        if missing := [k for k in INHERITED if getattr(first, k) is None]:
+            raise ValueError(f"stations.{first.name}: the first station needs "
+                             f"{', '.join(missing)} (a later station may repeat the first's)")
+        for st in self.resolved_stations():
+            if st.mu_s < st.friction_coefficient:
+                raise ValueError(f"stations.{st.name}.static_friction_coefficient = {st.mu_s}: "
+                                 f"must be >= friction_coefficient ({st.friction_coefficient})")
+        # Messages start with the key they concern, under the machine ("KEY = VALUE: why"); the
+        # case's messages put it into the key they name.
         if self.axial.station is not None and self.axial.station not in names:
             raise ValueError(f"axial.station = {self.axial.station!r}: no such station (the "
                              f"stations are {', '.join(names)})")
         return self
+
+    def resolved_stations(self) -> tuple[StationConfig, ...]:
+        """The stations with every value set: a later station's unset values are the first's."""
+        first = self.stations[0]
+        out = [first]
+        for st in self.stations[1:]:
+            update = {k: getattr(first, k) for k in INHERITED if getattr(st, k) is None}
+            if st.static_friction_coefficient is None:
+                update["static_friction_coefficient"] = (
+                    first.mu_s if st.friction_coefficient is None else st.friction_coefficient)
+            out.append(st.model_copy(update=update))
+        return tuple(out)
 
     @property
     def axial_station(self) -> int:
@@ -229,11 +258,11 @@ class _Machine(_Frozen):
 
     @property
     def face_radius_m(self) -> float:
-        """R_e: as given, else half the bore of the axial station, d_i = d_R + 2c (model.md §3)."""
+        """R_e: as given, else half the first station's bore, d_i = d_R + 2c (model.md §3)."""
         r = self.axial.face_radius_m
         if r is not None:
             return r
-        c = self.stations[self.axial_station].radial_clearance_m
+        c = self.stations[0].radial_clearance_m
         return 0.5 * (self.rotor.journal_diameter_m + 2.0 * c)
 
 
@@ -570,4 +599,4 @@ def stations(cfg: Config) -> tuple[Station, ...]:
     ax = m.axial_station
     return tuple(Station(k, s.name, s.bearing, s.height_m, s.radial_clearance_m,
                          s.friction_coefficient, s.mu_s, s.damping_coefficient_s, k == ax)
-                 for k, s in enumerate(m.stations))
+                 for k, s in enumerate(m.resolved_stations()))

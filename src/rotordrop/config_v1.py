@@ -248,9 +248,10 @@ _ROTOR_5DOF = ("static_unbalance_kg_m", "static_unbalance_phase_rad", "couple_un
 def upgrade(c: ConfigV1) -> dict[str, Any]:
     """The schema-2 content (a dict for ``Config.model_validate``) of a validated schema-1 case.
 
-    The numbers of the run are the same: a lower AB's unset values are resolved as schema 1 did,
-    and a face radius schema 1 took from the upper AB's bore while the lower AB carries the
-    weight is written out. Model-B settings that schema 1 ignored under model A are dropped."""
+    The numbers of the run are the same: a lower AB's unset values stay unset (schema 2's later
+    station repeats the first station's, as schema 1's lower AB did the upper's). Settings
+    schema 1 ignored (model B's rotor keys under model A, a switched-off lower AB's values) are
+    left out."""
     r = c.rotor
     rotor = {k: getattr(r, k) for k in _ROTOR}
     if c.model == "B":
@@ -265,21 +266,20 @@ def upgrade(c: ConfigV1) -> dict[str, Any]:
     lb = c.lower_bearing
     face = c.geometry.face_radius_m
     if c.model == "B" and lb.enabled:
+        # Unset values stay unset: schema 2's later station repeats the first's as schema 1's
+        # lower AB did. Schema 1 took μ_s = max(μ_s, μ); where that clamp acts it is written out.
         mu = c.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
         mu_s = lb.static_friction_coefficient
         if mu_s is None:
             mu_s = c.friction.mu_s if lb.friction_coefficient is None else mu
-        mu_s = max(mu_s, mu)
-        clear = lb.radial_clearance_m or c.geometry.radial_clearance_m
+        static = lb.static_friction_coefficient if mu_s >= mu else mu
         st.append({"name": V1_STATION_NAMES[1], "height_m": -r.lower_bearing_distance_m,
-                   "bearing": (lb.auxiliary_bearing or c.auxiliary_bearing).model_dump(mode="python"),
-                   "radial_clearance_m": clear, "friction_coefficient": mu,
-                   "static_friction_coefficient": None if mu_s == mu else mu_s,
-                   "damping_coefficient_s": (c.damping.coefficient_s if lb.damping_coefficient_s
-                                             is None else lb.damping_coefficient_s)})
-        if face is None and c.geometry.axial_bearing == "lower" and clear != upper[
-                "radial_clearance_m"]:
-            face = 0.5 * c.inner_ring_bore_m  # schema 1's default: the upper AB's bore
+                   "bearing": (None if lb.auxiliary_bearing is None
+                               else lb.auxiliary_bearing.model_dump(mode="python")),
+                   "radial_clearance_m": lb.radial_clearance_m,
+                   "friction_coefficient": lb.friction_coefficient,
+                   "static_friction_coefficient": static,
+                   "damping_coefficient_s": lb.damping_coefficient_s})
     axial = {"station": None if c.geometry.axial_bearing == "upper" else V1_STATION_NAMES[1],
              "gap_m": c.geometry.axial_gap_m, "face_radius_m": face,
              "end_face_friction": c.friction.end_face, "cylinder_friction": c.friction.axial}
@@ -296,8 +296,8 @@ def upgrade(c: ConfigV1) -> dict[str, Any]:
 # ---- schema 2 → schema 1 -------------------------------------------------------------------
 def downgrade(cfg: Config) -> dict[str, Any] | None:
     """The schema-1 content of a case, or None where schema 1 cannot say it (more than two
-    stations). A lower station's value equal to the upper's is left unset (schema 1's "as the
-    upper AB"), so that a schema-1 key for the upper AB moves both, as it did."""
+    stations). A later station's unset values are schema 1's unset lower-AB values (both
+    repeat the first station's)."""
     m = cfg.machine
     if len(m.stations) > len(V1_STATION_NAMES):
         return None
@@ -308,23 +308,15 @@ def downgrade(cfg: Config) -> dict[str, Any] | None:
     if len(m.stations) == 2:
         lo = m.stations[1]
         rotor["lower_bearing_distance_m"] = -lo.height_m
-        same_mu = lo.friction_coefficient == up.friction_coefficient
-        inherited_mu_s = up.mu_s if same_mu else lo.friction_coefficient
         lower = {
             "enabled": True,
-            "auxiliary_bearing": None if lo.bearing == up.bearing else lo.bearing.model_dump(),
-            "radial_clearance_m": (None if lo.radial_clearance_m == up.radial_clearance_m
-                                   else lo.radial_clearance_m),
-            "friction_coefficient": None if same_mu else lo.friction_coefficient,
-            # unset, schema 1's μ_s repeats the upper μ_s (same μ) or is the lower μ
-            "static_friction_coefficient": None if lo.mu_s == inherited_mu_s else lo.mu_s,
-            "damping_coefficient_s": (None if lo.damping_coefficient_s == up.damping_coefficient_s
-                                      else lo.damping_coefficient_s),
+            "auxiliary_bearing": None if lo.bearing is None else lo.bearing.model_dump(),
+            "radial_clearance_m": lo.radial_clearance_m,
+            "friction_coefficient": lo.friction_coefficient,
+            "static_friction_coefficient": lo.static_friction_coefficient,
+            "damping_coefficient_s": lo.damping_coefficient_s,
         }
-    # Schema 1's face radius, unset, is half the upper AB's bore: unset where that is the value.
-    face = m.face_radius_m
-    if face == 0.5 * (m.rotor.journal_diameter_m + 2.0 * up.radial_clearance_m):
-        face = None
+    face = m.axial.face_radius_m  # unset: half the first station's bore in both schemas
     solver = cfg.solver.model_dump(mode="python")
     solver |= {old: getattr(cfg.output, new) for old, new in OUTPUT_KEYS.items()}
     data = {

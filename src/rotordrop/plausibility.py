@@ -142,8 +142,11 @@ def implausible_values(cfg: Config) -> list[Implausible]:
     for rule in RULES:
         lo, hi = rule.bounds(cfg)
         for key in _keys(cfg, rule.key):
-            v = get_dotted(data, key)
-            if v is None:
+            try:
+                v = get_dotted(data, key)
+            except KeyError:  # inside a value a later station leaves to the first's
+                continue
+            if v is None:  # unset: a later station's repeats the first's, checked there
                 continue
             v = float(v)
             if lo <= (abs(v) if rule.magnitude else v) <= hi:

@@ -39,6 +39,7 @@ IDS_BEFORE_SCHEMA_2 = [
     ("sun2021_b", {"lower_bearing.radial_clearance_m": 2.5e-4, "geometry.axial_bearing": "lower",
                    "friction.coefficient": 0.2}, "c5121477c7d13963"),
     ("sun2021_calibrated", {}, "b19800a9d88606fb"),
+    ("sun2021_b", {"lower_bearing.friction_coefficient": 0.1}, "7ac21102284000f2"),
 ]
 
 
@@ -89,13 +90,10 @@ station = "lower"
     ref = rd.load_preset("sun2021_b").with_overrides({
         "rotor.lower_bearing_distance_m": 0.5, "lower_bearing.radial_clearance_m": 2.5e-4,
         "lower_bearing.friction_coefficient": 0.2, "geometry.axial_bearing": "lower",
-        # schema 1's face radius, unset, was the upper AB's bore; schema 2's is the carrying one's
-        "geometry.face_radius_m": 0.5 * (0.1 + 2 * 2.5e-4),
         "lower_bearing.auxiliary_bearing": {**rd.load_preset("sun2021_b").machine.stations[0]
                                             .bearing.model_dump(), "friction_torque_coefficient": 1.5},
     })
-    assert cfg.machine.axial.face_radius_m is None and cfg.machine.face_radius_m == 0.05025
-    assert cfg.with_overrides({"machine.axial.face_radius_m": 0.05025}) == ref
+    assert cfg == ref
     # the lower station's bearing is the preset's, merged by the station's name
     assert cfg.machine.stations[1].bearing.row == cfg.machine.stations[0].bearing.row
     back = build_config(tomllib.loads(config_to_toml(cfg)))
@@ -108,8 +106,12 @@ def test_keys_of_both_schemas_and_every_station():
     b = base.with_overrides({"machine.stations.*.friction_coefficient": 0.3})
     c = base.with_overrides({"machine.stations.0.friction_coefficient": 0.3,
                              "machine.stations.lower.friction_coefficient": 0.3})
-    assert a == b == c
-    only = base.with_overrides({"machine.stations.upper.friction_coefficient": 0.3})
+    assert a == base.with_overrides({"machine.stations.upper.friction_coefficient": 0.3})
+    assert b == c and stations(a) == stations(b)  # the lower one repeats it, or has it set
+    assert [s.mu for s in stations(base.with_overrides(
+        {"machine.stations.upper.friction_coefficient": 0.3}))] == [0.3, 0.3]  # lower repeats it
+    only = base.with_overrides({"machine.stations.upper.friction_coefficient": 0.3,
+                                "machine.stations.lower.friction_coefficient": 0.1})
     assert [s.mu for s in stations(only)] == [0.3, 0.1]
     # a schema-1 key of the upper AB leaves a lower station that differs alone
     d = only.with_overrides({"friction.coefficient": 0.4})
@@ -123,7 +125,7 @@ def test_station_names_are_the_users_everywhere():
     assert [s.name for s in stations(cfg)] == ["drive_end", "free_end"]
     again = cfg.with_overrides({CTF1: 0.5})  # a schema-1 key keeps the names
     assert [s.name for s in again.machine.stations] == ["drive_end", "free_end"]
-    assert again.machine.stations[1].bearing.friction_torque_coefficient == 0.5
+    assert stations(again)[1].bearing.friction_torque_coefficient == 0.5
     res = rd.simulate(cfg)
     assert list(res.dataset.station.values) == ["drive_end", "free_end"]
     assert "free_end_max_normal_force_N" in res.summary
@@ -194,10 +196,82 @@ def test_a_change_of_model_takes_the_new_models_keys():
     v1 = base.with_overrides({"model": "B", "rotor.center_of_mass_fixed": True})
     assert v2 == v1 and v2.machine.rotor.center_of_mass_fixed
     # back to model A: the free rotor's keys at their defaults go; set ones are refused, loudly
-    assert v1.with_overrides({"machine.model": "A", "machine.rotor.center_of_mass_fixed": False}
-                             ) == base
+    assert v1.with_overrides({"machine.model": "A"}) == base
     with pytest.raises(ConfigError) as err:
         rd.load_preset("sun2021_b").with_overrides({"machine.model": "A"})
-    text = str(err.value)
-    assert "machine.rotor.static_unbalance_kg_m = 0.005: unknown key" in text
-    assert "machine.stations = ['upper', 'lower']: 2 given; allowed: at most 1" in text
+    # the free rotor's unbalances have no place in model A and go; its second station does not
+    assert [p[:2] for p in err.value.problems] == [("machine.stations", ["upper", "lower"])]
+    assert "2 given; allowed: at most 1" in str(err.value)
+    # a file that turns its preset's model B into model A leaves the lower station out
+    text = """
+schema_version = 2
+preset = "sun2021_b"
+[machine]
+model = "rigid_3dof"
+[[machine.stations]]
+name = "lower"
+omit = true
+"""
+    a = build_config(tomllib.loads(text))
+    assert a.model == "rigid_3dof" and [s.name for s in a.machine.stations] == ["upper"]
+
+
+def test_a_packed_case_still_converts():
+    """Packing caches arrays on the bearings; the conversions never compare bearing objects."""
+    from rotordrop.touchdown.pack import pack_parameters
+
+    cfg = rd.load_preset("sun2021_b")
+    pack_parameters(cfg)
+    assert case_id_of(cfg) == "5e327949b55b2e04"
+    assert cfg.with_overrides({"friction.coefficient": 0.2}).machine.stations[0].mu_s == 0.2
+
+
+def test_a_later_station_repeats_the_first_only_where_unset():
+    base = build_config({"lower_bearing": {"friction_coefficient": 0.1}}, preset="sun2021_b")
+    assert base.machine.stations[1].friction_coefficient == 0.1  # set, equal to the upper's
+    swept = base.with_overrides({"friction.coefficient": 0.3})
+    assert [s.mu for s in stations(swept)] == [0.3, 0.1]  # as schema 1: the set value stays
+    plain = rd.load_preset("sun2021_b").with_overrides({"friction.coefficient": 0.3})
+    assert plain.machine.stations[1].friction_coefficient is None
+    assert [s.mu for s in stations(plain)] == [0.3, 0.3]
+
+
+def test_a_schema_1_key_does_not_change_what_schema_2_keys_mean():
+    cfg = build_config({"schema_version": 2, "machine": {"axial": {"station": "lower"}}},
+                       preset="sun2021_b", overrides={"machine.stations.lower.radial_clearance_m": 3e-4})
+    wide = {"machine.stations.upper.radial_clearance_m": 4e-4}  # the face radius follows it
+    r = cfg.with_overrides(wide).machine.face_radius_m
+    assert r == pytest.approx(0.0504)
+    assert cfg.with_overrides({"friction.coefficient": 0.2, **wide}).machine.face_radius_m == r
+    assert cfg.with_overrides({"friction.coefficient": 0.2}).machine.axial.station == "lower"
+    # a later station's bearing key: the station gets its own copy of the first's bearing
+    own = cfg.with_overrides({"machine.stations.lower.bearing.friction_torque_coefficient": 0.7})
+    assert [s.bearing.friction_torque_coefficient for s in stations(own)] == [0.1, 0.7]
+    assert stations(own)[1].bearing.row == stations(own)[0].bearing.row
+
+
+def test_overrides_of_both_schemas_mean_the_same_on_every_path():
+    over = {"machine.stations.upper.friction_coefficient": 0.2, "friction.coefficient": 0.3}
+    a = rd.load_preset("sun2021_b").with_overrides(over)
+    b = build_config(rd.load_preset("sun2021_b").model_dump(), overrides=over)
+    assert a == b and [s.mu for s in stations(a)] == [0.2, 0.2]  # schema 1 first, then 2
+
+
+def test_a_file_listing_one_station_keeps_the_others():
+    text = """
+schema_version = 2
+preset = "sun2021_b"
+[[machine.stations]]
+name = "lower"
+friction_coefficient = 0.2
+"""
+    cfg = build_config(tomllib.loads(text))
+    assert [(s.name, s.mu) for s in stations(cfg)] == [("upper", 0.1), ("lower", 0.2)]
+    with pytest.raises(ConfigError, match=r"machine\.stations\.lower\.omit"):
+        build_config(tomllib.loads(text + 'omit = "yes"\n'))
+
+
+def test_a_translated_schema_1_key_is_named_as_given():
+    with pytest.raises(ConfigError) as err:
+        rd.load_preset("sun2021").with_overrides({"friction.coefficient": -0.2})
+    assert err.value.problems[0][0] == "friction.coefficient"
