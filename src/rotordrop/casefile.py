@@ -399,7 +399,8 @@ def _reshape_machine(machine: dict[str, Any]) -> None:
     from .config import MODEL_ALIASES, Rigid3DOFMachine, Rigid5DOFMachine
 
     classes = {_tag_of(c): c for c in (Rigid3DOFMachine, Rigid5DOFMachine)}
-    new = classes.get(MODEL_ALIASES.get(machine.get("model"), machine.get("model")))
+    tag = machine.get("model")
+    new = classes.get(MODEL_ALIASES.get(tag, tag)) if isinstance(tag, str) else None
     rotor = machine.get("rotor")
     if new is None or not isinstance(rotor, dict):
         return

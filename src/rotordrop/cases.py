@@ -8,6 +8,7 @@ output plan the run cannot hold); the reading and writing of case files is
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 from typing import Any
 
@@ -28,36 +29,48 @@ from .units import UnitError, convert_tree
 
 
 def _merge_case(base: dict[str, Any], top: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``top`` over ``base`` (schema 2): tables merged key by key; in a list of stations, each
-    item of ``top`` merged over the base's station of its name, a new name added after the
-    base's stations, and one with ``omit = true`` left out of the case. A later station's
-    partial ``bearing`` table is merged over the first station's bearing where its own is
+    """``top`` over ``base`` (schema 2), neither changed: tables merged key by key; in a list of
+    stations, each item of ``top`` merged over the base's station of its name, a new name added
+    after the base's stations, and one with ``omit = true`` left out of the case. A later
+    station's ``bearing`` table is merged over the first station's bearing where its own is
     unset (it repeats the first's)."""
-    out = dict(base)
+    out = copy.deepcopy(base)
     for k, v in top.items():
         old = out.get(k)
         if isinstance(v, dict) and isinstance(old, dict):
             out[k] = _merge_case(old, v, f"{prefix}{k}.")
         elif (isinstance(v, list) and isinstance(old, (list, tuple))
               and all(isinstance(x, dict) for x in (*v, *old))):
-            given = {x.get("name"): x for x in v}
-            merged = [_merge_case(x, given.get(x.get("name"), {}), f"{prefix}{k}.{x.get('name')}.")
-                      for x in old]
-            merged += [x for x in v if x.get("name") not in {y.get("name") for y in old}]
-            for x in merged:
-                if not isinstance(x.get("omit", False), bool):
-                    raise ConfigError([(f"{prefix}{k}.{x.get('name')}.omit", x["omit"],
-                                        "must be true or false")])
-            merged = [x for x in merged if not x.pop("omit", False)]
-            first = merged[0].get("bearing") if merged else None
-            for i, x in enumerate(merged[1:], 1):
-                own = next((y.get("bearing") for y in old if y.get("name") == x.get("name")), None)
-                if isinstance(x.get("bearing"), dict) and own is None and isinstance(first, dict):
-                    merged[i] = {**x, "bearing": _deep_merge(first, x["bearing"])}
-            out[k] = merged
+            out[k] = _merge_stations(list(old), v, f"{prefix}{k}")
         else:
-            out[k] = v
+            out[k] = copy.deepcopy(v)
     return out
+
+
+def _merge_stations(old: list[dict[str, Any]], new: list[dict[str, Any]], key: str
+                    ) -> list[dict[str, Any]]:
+    def name(x: dict[str, Any]) -> Any:
+        n = x.get("name")
+        return n if isinstance(n, str) else None  # a bad name: no merge (validation says why)
+
+    given = [name(x) for x in new if name(x) is not None]
+    if dup := next((n for n in given if given.count(n) > 1), None):
+        raise ConfigError([(key, given, f"the station name {dup!r} is given "
+                            f"{given.count(dup)} times (each entry is one station)")])
+    by_name = {name(x): x for x in new if name(x) is not None}
+    old_names = {name(x) for x in old}
+    merged = [_merge_case(x, by_name.get(name(x), {}), f"{key}.{name(x)}.") for x in old]
+    merged += [copy.deepcopy(x) for x in new if name(x) is None or name(x) not in old_names]
+    for x in merged:
+        if not isinstance(x.get("omit", False), bool):
+            raise ConfigError([(f"{key}.{x.get('name')}.omit", x["omit"], "must be true or false")])
+    merged = [x for x in merged if not x.pop("omit", False)]
+    first = merged[0].get("bearing") if merged else None
+    for x in merged[1:]:
+        own = next((y.get("bearing") for y in old if name(y) == name(x)), None)
+        if isinstance(x.get("bearing"), dict) and own is None and isinstance(first, dict):
+            x["bearing"] = _merge_case(first, x["bearing"])
+    return merged
 
 
 def build_config(
@@ -102,10 +115,15 @@ def build_config(
         v1 = {}
         data = upgrade(_validate(ConfigV1, data))
     else:
-        data = _merge_case(base.model_dump(mode="python") if base is not None else {}, converted)
-        if base is not None and isinstance(data.get("machine"), dict) and (
-                data["machine"].get("model") != base.machine.model):
-            _reshape_machine(data["machine"])  # the case is of another model than its preset
+        start = base.model_dump(mode="python") if base is not None else {}
+        model = converted.get("machine", {}).get("model") if isinstance(
+            converted.get("machine"), dict) else None
+        if base is not None and model is not None and model != base.machine.model:
+            # The case is of another model than its preset: the preset's machine in the case's
+            # model first (its rotor keys only the preset's model has go), then the file over it.
+            start["machine"]["model"] = model
+            _reshape_machine(start["machine"])
+        data = _merge_case(start, converted)
     if v1:  # schema-1 keys first, then schema-2 keys, as with_overrides does
         cfg = apply_case_overrides(_validate(Config, data), {**v1, **v2})
     else:

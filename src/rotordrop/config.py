@@ -166,7 +166,8 @@ class StationConfig(_Section):
         "station's")
     static_friction_coefficient: float | None = Field(
         default=None, ge=0.0, description="μ_s ≥ μ; None means μ_s = μ (the paper's single μ), "
-        "or the first station's μ_s where μ is the first station's too")
+        "or the first station's μ_s where μ is the first station's too; a later station's μ_s "
+        "below its μ is taken as μ")
     damping_coefficient_s: float | None = Field(
         default=None, ge=0.0, description="contact damping factor c_d: c = c_d · k_lin (Sopanen & "
         "Mikkola 2003); None: the first station's")
@@ -227,10 +228,9 @@ class _Machine(_Frozen):
         if missing := [k for k in INHERITED if getattr(first, k) is None]:
             raise ValueError(f"stations.{first.name}: the first station needs "
                              f"{', '.join(missing)} (a later station may repeat the first's)")
-        for st in self.resolved_stations():
-            if st.mu_s < st.friction_coefficient:
-                raise ValueError(f"stations.{st.name}.static_friction_coefficient = {st.mu_s}: "
-                                 f"must be >= friction_coefficient ({st.friction_coefficient})")
+        if first.mu_s < first.friction_coefficient:
+            raise ValueError(f"stations.{first.name}.static_friction_coefficient = {first.mu_s}: "
+                             f"must be >= friction_coefficient ({first.friction_coefficient})")
         # Messages start with the key they concern, under the machine ("KEY = VALUE: why"); the
         # case's messages put it into the key they name.
         if self.axial.station is not None and self.axial.station not in names:
@@ -239,14 +239,18 @@ class _Machine(_Frozen):
         return self
 
     def resolved_stations(self) -> tuple[StationConfig, ...]:
-        """The stations with every value set: a later station's unset values are the first's."""
+        """The stations with every value set: a later station's unset values are the first's.
+        A later station's μ_s is at least its μ (schema 1's rule for the lower AB: a μ_s below
+        μ, set or repeated, is taken as μ)."""
         first = self.stations[0]
         out = [first]
         for st in self.stations[1:]:
             update = {k: getattr(first, k) for k in INHERITED if getattr(st, k) is None}
-            if st.static_friction_coefficient is None:
-                update["static_friction_coefficient"] = (
-                    first.mu_s if st.friction_coefficient is None else st.friction_coefficient)
+            mu = update.get("friction_coefficient", st.friction_coefficient)
+            mu_s = st.static_friction_coefficient
+            if mu_s is None:
+                mu_s = first.mu_s if st.friction_coefficient is None else mu
+            update["static_friction_coefficient"] = max(mu_s, mu)
             out.append(st.model_copy(update=update))
         return tuple(out)
 
@@ -462,7 +466,7 @@ class Config(_Section):
         # The paper's letters are accepted for machine.model and stored as registry names, so
         # that a case's hash does not depend on which name it was given by.
         m = data.get("machine") if isinstance(data, dict) else None
-        if isinstance(m, dict) and m.get("model") in MODEL_ALIASES:
+        if isinstance(m, dict) and isinstance(m.get("model"), str) and m["model"] in MODEL_ALIASES:
             data = {**data, "machine": {**m, "model": MODEL_ALIASES[m["model"]]}}
         return data
 

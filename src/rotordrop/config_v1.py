@@ -267,18 +267,13 @@ def upgrade(c: ConfigV1) -> dict[str, Any]:
     face = c.geometry.face_radius_m
     if c.model == "B" and lb.enabled:
         # Unset values stay unset: schema 2's later station repeats the first's as schema 1's
-        # lower AB did. Schema 1 took μ_s = max(μ_s, μ); where that clamp acts it is written out.
-        mu = c.friction.coefficient if lb.friction_coefficient is None else lb.friction_coefficient
-        mu_s = lb.static_friction_coefficient
-        if mu_s is None:
-            mu_s = c.friction.mu_s if lb.friction_coefficient is None else mu
-        static = lb.static_friction_coefficient if mu_s >= mu else mu
+        # lower AB did the upper's (μ_s at least μ in both).
         st.append({"name": V1_STATION_NAMES[1], "height_m": -r.lower_bearing_distance_m,
                    "bearing": (None if lb.auxiliary_bearing is None
                                else lb.auxiliary_bearing.model_dump(mode="python")),
                    "radial_clearance_m": lb.radial_clearance_m,
                    "friction_coefficient": lb.friction_coefficient,
-                   "static_friction_coefficient": static,
+                   "static_friction_coefficient": lb.static_friction_coefficient,
                    "damping_coefficient_s": lb.damping_coefficient_s})
     axial = {"station": None if c.geometry.axial_bearing == "upper" else V1_STATION_NAMES[1],
              "gap_m": c.geometry.axial_gap_m, "face_radius_m": face,

@@ -1,7 +1,7 @@
 """Dotted keys of either schema on a validated case: which schema a key belongs to, what it
 names, and a new case with keys replaced (``Config.with_overrides``). A schema-1 key means what
-it meant before schema 2: translated to its schema-2 key where it has one, else applied to the
-case's schema-1 form (:func:`rotordrop.config_v1.downgrade`).
+it meant before schema 2: it is applied to the case's schema-1 form
+(:func:`rotordrop.config_v1.downgrade`), which says the same as the case.
 """
 
 from __future__ import annotations
@@ -43,58 +43,14 @@ def _upgraded(c1: ConfigV1, names: tuple[str, ...] = V1_STATION_NAMES) -> dict[s
     return data
 
 
-# Schema-1 keys that change what the case is made of (its model, its number of stations):
-# applied to the case's schema-1 form, never translated.
-STRUCTURAL = ("model", "lower_bearing.enabled")
-
-
-def _translated(cfg: Config, data: dict[str, Any], key: str, value: Any) -> tuple[str, Any] | None:
-    """The schema-2 key and value that a schema-1 key sets in ``cfg`` (its dump ``data``), or
-    None where the key has no place there (a lower-AB key of a one-station case, a model-B
-    rotor key under model A, a structural or unknown key): the case's schema-1 form takes it.
-
-    A later station's unset value repeats the first station's in both schemas, so a key of the
-    upper AB set on the first station means what it meant in schema 1."""
-    from .config import get_dotted
-    from .config_v1 import v2_key
-    from .units import to_si
-
-    names = tuple(s.name for s in cfg.machine.stations)
-    lower = key.startswith("lower_bearing.") or key in ("rotor.lower_bearing_distance_m",
-                                                        "geometry.axial_bearing")
-    if key in STRUCTURAL or (lower and len(names) < 2 and value != "upper"):
-        return None
-    k2 = v2_key(key, names)
-    if k2 is None or k2 == key:
-        return None
-    try:
-        get_dotted(data, k2)
-    except KeyError:
-        return None
-    if key == "rotor.lower_bearing_distance_m":  # schema 1: l_l below G; schema 2: signed
-        value = to_si(key, value)
-        value = -value if isinstance(value, int | float) and not isinstance(value, bool) else value
-    elif key == "geometry.axial_bearing":
-        value = {"upper": None, "lower": names[-1]}.get(value, value)
-    return k2, value
-
-
 def apply_case_overrides(cfg: Config, overrides: dict[str, Any]) -> Config:
     """A new validated case with dotted keys replaced, schema-1 keys first, then schema-2 keys.
-    A schema-1 key is translated to its schema-2 key (``friction.coefficient`` sets the first
-    station's μ, which a later station with its μ unset repeats); one that changes the model
-    or the number of stations, or has no place in this case, is applied to the case's schema-1
-    form, which a case of more than two stations does not have (a ConfigError says so).
-    Problems name the keys as given."""
+    The schema-1 keys are applied to the case's schema-1 form, in their order, and the result
+    upgraded with the case's station names: the two forms say the same (a later station's
+    unset values are schema 1's unset lower-AB values), so a schema-1 key means what it meant.
+    A case of more than two stations has no schema-1 form (a ConfigError says so). Problems
+    name the keys as given."""
     v1, v2 = _split(overrides)
-    data = cfg.model_dump(mode="python")
-    moved: dict[str, Any] = {}
-    back: dict[str, str] = {}  # schema-2 key → the schema-1 key it was given as
-    for k, v in list(v1.items()):
-        if (t := _translated(cfg, data, k, v)) is not None:
-            moved[t[0]] = t[1]
-            back[t[0]] = k
-            del v1[k]
     if v1:
         d1 = downgrade(cfg)
         if d1 is None:
@@ -105,24 +61,12 @@ def apply_case_overrides(cfg: Config, overrides: dict[str, Any]) -> Config:
             raise ConfigError(problems)
         names = tuple(s.name for s in cfg.machine.stations)
         cfg = _validate(Config, _upgraded(_validate(ConfigV1, d1), names))
+    if v2:
         data = cfg.model_dump(mode="python")
-    if moved or v2:
-        try:
-            if problems := apply_overrides(data, {**moved, **v2}, Config):
-                raise ConfigError(problems)
-            cfg = _validate(Config, data)
-        except ConfigError as exc:
-            raise ConfigError([(_given(key, back), value, what)
-                               for key, value, what in exc.problems]) from None
+        if problems := apply_overrides(data, v2, Config):
+            raise ConfigError(problems)
+        cfg = _validate(Config, data)
     return cfg
-
-
-def _given(key: str, back: dict[str, str]) -> str:
-    """A problem's key as the user gave it (a schema-1 key that was translated)."""
-    for k2, k1 in back.items():
-        if key == k2 or key.startswith(k2 + "."):
-            return k1 + key[len(k2):]
-    return key
 
 
 def schema2_key(cfg: Config, key: str) -> str:

@@ -73,3 +73,28 @@ def test_a_schema_1_study_resumes_without_running_a_case(tmp_path):
     res2 = sweep(base, SweepSpec(grid={key2: [0.1, 2.0]}), workers=1, out_dir=tmp_path / "new",
                  write_runs=False)
     assert sorted(res2.table["case_id"]) == sorted(res.table["case_id"])
+
+
+def test_a_schema_1_study_whose_base_held_ignored_settings_resumes(tmp_path):
+    """Its base set model B's static unbalance under model A (schema 1 ignored it, schema 2
+    leaves it out), so its cases' ids are new ones; its rows are moved to them, not rerun."""
+    from rotordrop.cases import build_config
+    from rotordrop.sweep.spec import case_id_of
+
+    out = tmp_path / "study"
+    shutil.copytree(DATA / "studies" / "study_schema1_ignored", out)
+    old_ids = {c["case_id"] for c in json.loads((out / "sweep.json").read_text())["cases"]}
+    base = build_config({"rotor": {"static_unbalance_kg_m": 5e-3}}, preset="sun2021",
+                        overrides={"stop.t_end_s": 0.005})
+    assert case_id_of(base.with_overrides({CTF1: 0.1})) not in old_ids
+
+    def never(*args, **kwargs):
+        raise AssertionError("a finished case was run again")
+
+    res = sweep(base, SweepSpec(grid={CTF1: [0.1, 0.2]}), workers=1, out_dir=out, resume=True,
+                write_runs=False, runner=never)
+    assert (res.n_run, res.n_skipped, res.n_failed) == (0, 2, 0)
+    assert not old_ids & set(res.table["case_id"])
+    again = sweep(base, SweepSpec(grid={CTF1: [0.1, 0.2]}), workers=1, out_dir=out, resume=True,
+                  write_runs=False, runner=never)  # and once more, under the new ids
+    assert again.n_skipped == 2

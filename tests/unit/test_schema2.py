@@ -275,3 +275,63 @@ def test_a_translated_schema_1_key_is_named_as_given():
     with pytest.raises(ConfigError) as err:
         rd.load_preset("sun2021").with_overrides({"friction.coefficient": -0.2})
     assert err.value.problems[0][0] == "friction.coefficient"
+
+
+def test_a_lower_static_coefficient_below_its_mu_is_its_mu_as_in_schema_1():
+    from rotordrop.sweep import SweepSpec
+    from rotordrop.sweep.spec import expand
+
+    cfg = rd.load_preset("sun2021_b").with_overrides({"lower_bearing.static_friction_coefficient": 0.05})
+    assert stations(cfg)[1].mu_s == 0.1
+    base = build_config({"lower_bearing": {"static_friction_coefficient": 0.3}}, preset="sun2021_b")
+    assert len(expand(base, SweepSpec(grid={"friction.coefficient": [0.1, 0.2, 0.4]}))) == 3
+    low = build_config({"lower_bearing": {"static_friction_coefficient": 0.05}}, preset="sun2021_b")
+    assert stations(low.with_overrides({"lower_bearing.friction_coefficient": 0.05}))[1].mu_s == 0.05
+
+
+def test_schema_1_keys_apply_in_their_order_as_in_schema_1():
+    from rotordrop.sweep import SweepSpec
+    from rotordrop.sweep.spec import expand
+
+    b = rd.load_preset("sun2021_b")
+    off = b.with_overrides({"lower_bearing.enabled": False, "lower_bearing.radial_clearance_m": 2e-4})
+    assert len(off.machine.stations) == 1
+    grid = {"lower_bearing.enabled": [True, False], "lower_bearing.radial_clearance_m": [1.9e-4, 2.5e-4]}
+    assert len(expand(b, SweepSpec(grid=grid))) == 4
+    table = {**b.machine.stations[0].bearing.model_dump(), "friction_torque_coefficient": 0.1}
+    own = b.with_overrides({"lower_bearing.auxiliary_bearing": table})
+    late = own.with_overrides({"lower_bearing.auxiliary_bearing.friction_torque_coefficient": 0.5,
+                               "lower_bearing.auxiliary_bearing": table})
+    assert stations(late)[1].bearing.friction_torque_coefficient == 0.1  # the later key wins
+
+
+def test_a_merged_bearing_is_the_stations_own():
+    text = """
+schema_version = 2
+preset = "sun2021_b"
+[[machine.stations]]
+name = "lower"
+[machine.stations.bearing]
+friction_torque_coefficient = 0.5
+"""
+    cfg = build_config(tomllib.loads(text), overrides={"machine.stations.lower.bearing.row.n_balls": 40})
+    assert [s.bearing.row.n_balls for s in stations(cfg)] == [32, 40]
+    assert [s.bearing.friction_torque_coefficient for s in stations(cfg)] == [0.1, 0.5]
+
+
+@pytest.mark.parametrize(("text", "fragment"), [
+    ('[[machine.stations]]\nname = "lower"\nradial_clearance_m = 3e-4\n'
+     '[[machine.stations]]\nname = "lower"\nfriction_coefficient = 0.2\n', "given 2 times"),
+    ('[machine]\nmodel = "rigid_3dof"\n[machine.rotor]\nstatic_unbalance_kg_m = 0.007\n'
+     '[[machine.stations]]\nname = "lower"\nomit = true\n', "static_unbalance_kg_m = 0.007: unknown key"),
+    ('[machine]\nmodel = ["rigid_3dof"]\n', "machine"),
+    ('[[machine.stations]]\nname = ["a"]\nheight_m = -0.5\n', "machine.stations"),
+])
+def test_a_schema_2_file_that_says_too_much_or_the_wrong_thing_is_refused(text, fragment):
+    with pytest.raises(ConfigError, match=fragment):
+        build_config(tomllib.loads('schema_version = 2\npreset = "sun2021_b"\n' + text))
+
+
+def test_station_names_are_part_of_a_case_id():
+    b = rd.load_preset("sun2021_b")
+    assert case_id_of(b.with_overrides({"machine.stations.lower.name": "bottom"})) != case_id_of(b)

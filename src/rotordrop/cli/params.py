@@ -68,7 +68,7 @@ def show(
     from ..overrides import schema2_key
 
     prov = case_provenance(cfg)
-    for key in from_file - {"preset"}:
+    for key in from_file - {"preset", "schema_version"}:
         prov[schema2_key(cfg, key)] = {"kind": "file", "source": f"set in {name}"}
     if is_file and not named:
         prov["name"] = {"kind": "file", "source": "the case file's name"}

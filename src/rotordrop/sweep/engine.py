@@ -200,6 +200,7 @@ def sweep(
                     raise ValueError(f"{out} already holds a study; pass resume=True (--resume) "
                                      "to continue it, or choose another folder")
                 store.check_same_study(out, cfg, spec)
+                store.rekey_rows(out, cases)
                 done = store.finished_rows(out, {c.case_id for c in cases}, retry_failed)
             (out / "cases").mkdir(parents=True, exist_ok=True)
             store.remove_stale_temporaries(out)

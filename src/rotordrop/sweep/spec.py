@@ -193,11 +193,15 @@ def case_id_of(cfg: Config) -> str:
     """The hash of what changes a case's numbers. It is taken of the case's schema-1 form where
     it has one (at most two stations): the id a case had before schema 2, so that a study begun
     then resumes without computing a finished case again."""
-    from ..config_v1 import ConfigV1, downgrade
+    from ..config_v1 import V1_STATION_NAMES, ConfigV1, downgrade
 
     d1 = downgrade(cfg)
     if d1 is not None:
         data, leave_out = ConfigV1.model_validate(d1).model_dump(mode="json"), NOT_IN_CASE_ID
+        names = [s.name for s in cfg.machine.stations]
+        if names != list(V1_STATION_NAMES[: len(names)]):
+            # they name the summary's keys: cases that differ in them are two cases
+            data["station_names"] = names
     else:
         data, leave_out = cfg.model_dump(mode="json"), NOT_IN_CASE_ID_2
     for section, key in leave_out:

@@ -93,6 +93,32 @@ def write_row(out: Path, row: dict[str, Any]) -> None:
     atomic_write(row_path(out, row["case_id"]), lambda tmp: tmp.write_text(text))
 
 
+def rekey_rows(out: Path, cases: list[Any]) -> int:
+    """Rows recorded under the id their case had when the study was written, moved to the id
+    it has now (the study is the same: ``check_same_study`` passed, so the manifest's case k is
+    this plan's case k). A case's id changes when a rotordrop drops settings that changed no
+    number (schema 1's ignored model-B keys under model A). Returns how many moved."""
+    old_ids = {int(c["index"]): c["case_id"] for c in read_manifest(out)["cases"]
+               if isinstance(c, dict) and "index" in c and "case_id" in c}
+    moved = 0
+    for c in cases:
+        old = old_ids.get(c.index)
+        if old is None or old == c.case_id or not row_path(out, old).exists() or (
+                row_path(out, c.case_id).exists()):
+            continue
+        try:
+            row = json.loads(row_path(out, old).read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        if not isinstance(row, dict) or row.get("case_id") != old:
+            continue
+        row["case_id"] = c.case_id
+        write_row(out, row)
+        row_path(out, old).unlink()
+        moved += 1
+    return moved
+
+
 def finished_rows(out: Path, case_ids: set[str] | None = None,
                   retry_failed: bool = False) -> dict[str, dict[str, Any]]:
     """case id → row of every case recorded on disk that counts as finished: a lost worker is
