@@ -55,12 +55,17 @@ def best(f, cfg, y_set, mode_set, n=200_000, repeat=5):
     return b / n * 1e9
 
 a = rd.load_preset("sun2021").with_overrides({"auxiliary_bearing.friction_torque_coefficient": 2.0})
-c, g = a.geometry.radial_clearance_m, a.geometry.axial_gap_m
+def gaps(cfg):  # (radial clearance, axial gap) of the first station, in either schema
+    if hasattr(cfg, "machine"):
+        return cfg.machine.stations[0].radial_clearance_m, cfg.machine.axial.gap_m
+    return cfg.geometry.radial_clearance_m, cfg.geometry.axial_gap_m
+
+c, g = gaps(a)
 # Model A on the AB and on the end face, ring stuck: radial, face and ring friction all active.
 rows = {"model A, radial + end-face contact": best(
     evaluate, a, {0: c + 2e-5, 1: 1e-6, 3: 0.01, 4: -0.3, 2: -g - 1e-6}, [1, 1, 1, 1, 0, 1])}
 b = rd.load_preset("sun2021_b")
-cb = b.geometry.radial_clearance_m
+cb = gaps(b)[0]
 # Model B translated into both ABs.
 rows["model B, contact at both ABs"] = best(
     evaluate_b, b, {0: cb + 2e-5, 4: 0.01, 8: -g - 1e-6}, [1, 1, 1, 1, 1, 1, 0, 0, 1])

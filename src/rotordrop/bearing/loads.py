@@ -131,7 +131,7 @@ def row_forces_per_ball(
     return Fr, Fa, Qmax
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def row_forces(
     dr: float, da: float, p: np.ndarray, off: int, method: int
 ) -> tuple[float, float, float]:
@@ -141,7 +141,7 @@ def row_forces(
     return row_forces_sjovall(dr, da, p, off)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def pair_forces(
     dr: float, da: float, p: np.ndarray, off: int, method: int
 ) -> tuple[float, float, float, float, float, float, float]:

@@ -95,7 +95,7 @@ def axial_cylinder_friction(
     return coulomb_slip_force(mu, normal_force, mode), 1.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def ring_friction_torque(
     ctf: float, speed_rad_s: float, FrA: float, FaA: float, FrB: float, FaB: float,
     pair: float, p: np.ndarray, off: int,

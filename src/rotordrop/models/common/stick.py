@@ -14,7 +14,7 @@ from ..._jit import njit
 ZERO_SLIP = 1e-6  # a slip velocity below this (m/s, rad/s) is zero for choosing a direction
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def solve_stick(
     A: np.ndarray, b: np.ndarray, stuck: np.ndarray, lam: np.ndarray, n: int
 ) -> None:
