@@ -4,7 +4,6 @@ files carry the dimension through a save and a load."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -15,16 +14,10 @@ from rotordrop.analysis.invariants import check_invariants
 from rotordrop.analysis.metrics import touchdown_metrics
 from rotordrop.runfile import load_result, save_result
 
+from .same import same
+
 DATA = Path(__file__).parent / "data" / "runfiles"
 OLD = {"A": DATA / "model_a_before_stations.nc", "B": DATA / "model_b_before_stations.nc"}
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, float) and isinstance(b, float):
-        return a == b or (math.isnan(a) and math.isnan(b))
-    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    return a == b
 
 
 @pytest.mark.parametrize("model", ["A", "B"])
@@ -46,7 +39,7 @@ def test_a_file_from_before_the_stations_loads_in_todays_layout(model):
         fresh = touchdown_metrics(ds, res.config, res.stats)
         shared = [k for k in fresh if k in res.summary]
         assert len(shared) > 40
-        differ = [k for k in shared if not _same(fresh[k], res.summary[k])]
+        differ = [k for k in shared if not same(fresh[k], res.summary[k])]
         assert not differ, {k: (res.summary[k], fresh[k]) for k in differ}
         if model == "B":
             assert res.summary["lower_n_radial_contacts"] >= 1
@@ -67,7 +60,7 @@ def test_an_old_file_saved_again_keeps_its_numbers_and_the_dimension(model, tmp_
         for var in ("normal_force", "inner_ring_speed", "spin_speed", "contact_onset_time"):
             np.testing.assert_array_equal(again.dataset[var].values, res.dataset[var].values)
         assert again.summary == res.summary or all(
-            _same(again.summary[k], res.summary[k]) for k in res.summary)
+            same(again.summary[k], res.summary[k]) for k in res.summary)
     finally:
         again.close()
         res.close()

@@ -5,7 +5,6 @@ a finished case again."""
 from __future__ import annotations
 
 import json
-import math
 import shutil
 from pathlib import Path
 
@@ -17,16 +16,10 @@ from rotordrop.analysis.metrics import touchdown_metrics
 from rotordrop.runfile import load_result
 from rotordrop.sweep import SweepSpec, sweep
 
+from .same import same
+
 DATA = Path(__file__).parent / "data"
 CTF1 = "auxiliary_bearing.friction_torque_coefficient"
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, float) and isinstance(b, float):
-        return a == b or (math.isnan(a) and math.isnan(b))
-    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    return a == b
 
 
 def test_a_schema_1_run_file_loads_with_its_case_upgraded():
@@ -47,7 +40,7 @@ def test_a_schema_1_run_file_loads_with_its_case_upgraded():
         fresh = touchdown_metrics(res.dataset, cfg, res.stats)
         shared = [k for k in fresh if k in res.summary]
         assert len(shared) > 40
-        differ = [k for k in shared if not _same(fresh[k], res.summary[k])]
+        differ = [k for k in shared if not same(fresh[k], res.summary[k])]
         assert not differ, {k: (res.summary[k], fresh[k]) for k in differ}
         assert check_invariants(res.dataset, cfg, res.summary, res.stats) == []
     finally:
