@@ -23,6 +23,7 @@ from .config import (
     AuxiliaryBearingConfig,
     Config,
     InitialStateConfig,
+    Rotor5DOFConfig,
     SolverConfig,
     StopConfig,
     _Section,
@@ -33,51 +34,17 @@ V1_STATION_NAMES = ("upper", "lower")
 _LETTERS = {v: k for k, v in MODEL_ALIASES.items()}
 
 
-class RotorConfigV1(_Section):
-    """Rigid vertical rotor (model.md §1-§2)."""
+class RotorConfigV1(Rotor5DOFConfig):
+    """Schema 1's rotor: schema 2's free rotor (whose keys model A ignored) and the distances of
+    the two AB planes from the centre of mass."""
 
-    mass_kg: float = Field(gt=0.0, description="rotor mass m")
-    polar_inertia_kg_m2: float = Field(gt=0.0, description="polar moment of inertia J_p")
-    transverse_inertia_kg_m2: float = Field(
-        gt=0.0, description="transverse moment of inertia J_d about the centre of mass"
-    )
     bearing_distance_m: float = Field(
         gt=0.0, description="distance l from the centre of mass up to the auxiliary-bearing plane"
     )
-    journal_diameter_m: float = Field(gt=0.0, description="rotor (sleeve) diameter d_R at the AB")
-    unbalance_kg_m: float = Field(ge=0.0, description="AB-plane equivalent unbalance U (Eq. 2.9)")
-    unbalance_phase_rad: float = Field(default=0.0, description="angle of U at θ = 0")
-    # Model B (the free rotor, model.md Eq. 2.3):
     lower_bearing_distance_m: float | None = Field(
         default=None, gt=0.0, description="model B: distance l_l from the centre of mass down to "
         "the lower AB plane (needed when the lower AB is on)",
     )
-    static_unbalance_kg_m: float = Field(
-        default=0.0, ge=0.0, description="model B: static unbalance m e at the centre of mass"
-    )
-    static_unbalance_phase_rad: float = 0.0
-    couple_unbalance_kg_m2: float | None = Field(
-        default=None, ge=0.0, description="model B: couple unbalance (J_d − J_p) τ; None: U l, "
-        "the moment of model A's AB-plane unbalance",
-    )
-    couple_unbalance_phase_rad: float | None = Field(
-        default=None, description="model B: phase of the couple unbalance; None: unbalance_phase_rad"
-    )
-    center_of_mass_fixed: bool = Field(
-        default=False, description="model B: hold the centre of mass laterally (a constraint, "
-        "which makes model B's upper AB obey model A)",
-    )
-
-    @property
-    def couple_unbalance(self) -> float:
-        if self.couple_unbalance_kg_m2 is not None:
-            return self.couple_unbalance_kg_m2
-        return self.unbalance_kg_m * self.bearing_distance_m
-
-    @property
-    def couple_phase(self) -> float:
-        p = self.couple_unbalance_phase_rad
-        return self.unbalance_phase_rad if p is None else p
 
 
 class GeometryConfig(_Section):
