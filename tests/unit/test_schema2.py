@@ -335,3 +335,65 @@ def test_a_schema_2_file_that_says_too_much_or_the_wrong_thing_is_refused(text, 
 def test_station_names_are_part_of_a_case_id():
     b = rd.load_preset("sun2021_b")
     assert case_id_of(b.with_overrides({"machine.stations.lower.name": "bottom"})) != case_id_of(b)
+
+
+def _random_schema1_overrides(rng) -> dict:
+    """A random set of schema-1 keys of a two-AB case, as a study or a case file might set."""
+    over: dict = {}
+    pick = rng.random
+    if pick() < 0.5:
+        over["friction.coefficient"] = float(rng.uniform(0.05, 0.3))
+    if pick() < 0.3:
+        over["friction.static_coefficient"] = float(rng.uniform(0.3, 0.5))
+    for key, low, high in [("lower_bearing.radial_clearance_m", 1e-4, 4e-4),
+                           ("lower_bearing.friction_coefficient", 0.05, 0.3),
+                           ("lower_bearing.static_friction_coefficient", 0.0, 0.5),
+                           ("lower_bearing.damping_coefficient_s", 0.0, 3e-5),
+                           ("geometry.radial_clearance_m", 1e-4, 4e-4),
+                           ("geometry.face_radius_m", 0.04, 0.06),
+                           ("damping.coefficient_s", 0.0, 3e-5),
+                           ("rotor.lower_bearing_distance_m", 0.2, 0.9),
+                           ("auxiliary_bearing.friction_torque_coefficient", 0.05, 2.0)]:
+        if pick() < 0.3:
+            over[key] = float(rng.uniform(low, high))
+    if pick() < 0.3:
+        over["lower_bearing.auxiliary_bearing"] = {
+            **rd.load_preset("sun2021").machine.stations[0].bearing.model_dump(),
+            "friction_torque_coefficient": float(rng.uniform(0.05, 2.0))}
+    if pick() < 0.3:
+        over["geometry.axial_bearing"] = "lower"
+    return over
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_random_schema_1_cases_mean_the_same_on_every_path(seed):
+    """Property over random schema-1 cases: the case built from a schema-1 file, the preset
+    with the same keys as overrides, and the case read back from its schema-2 TOML are one
+    case; its schema-1 form gives it back; a schema-1 key then set on it moves what it moved in
+    schema 1 (the lower AB's value only where that one is unset)."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    over = _random_schema1_overrides(rng)
+    case1 = {"preset": "sun2021_b"}
+    for key, value in over.items():
+        node = case1
+        *head, leaf = key.split(".")
+        for part in head:
+            node = node.setdefault(part, {})
+        node[leaf] = value
+    from rotordrop.casefile import ConfigError as Refused
+
+    try:
+        from_file = build_config(case1)
+    except Refused:
+        with pytest.raises(Refused):
+            rd.load_preset("sun2021_b").with_overrides(over)
+        return
+    assert rd.load_preset("sun2021_b").with_overrides(over) == from_file
+    assert build_config(tomllib.loads(config_to_toml(from_file))) == from_file
+    assert config_from_data(downgrade(from_file)) == from_file
+    mu = float(rng.uniform(0.05, 0.3))
+    moved = stations(from_file.with_overrides({"friction.coefficient": mu}))
+    lower_mu = from_file.machine.stations[1].friction_coefficient
+    assert moved[0].mu == mu and moved[1].mu == (mu if lower_mu is None else lower_mu)
