@@ -91,3 +91,20 @@ def test_a_schema_1_study_whose_base_held_ignored_settings_resumes(tmp_path):
     again = sweep(base, SweepSpec(grid={CTF1: [0.1, 0.2]}), workers=1, out_dir=out, resume=True,
                   write_runs=False, runner=never)  # and once more, under the new ids
     assert again.n_skipped == 2
+
+
+def test_a_schema_1_study_of_cases_that_now_are_one_resumes(tmp_path):
+    """A grid over a setting schema 1 ignored (model B's static unbalance under model A): its
+    two cases are one case now; the resume records it once and runs nothing."""
+    out = tmp_path / "study"
+    shutil.copytree(DATA / "studies" / "study_schema1_twins", out)
+    base = rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.005})
+
+    def never(*args, **kwargs):
+        raise AssertionError("a finished case was run again")
+
+    grid = {"rotor.static_unbalance_kg_m": [0.0, 0.005]}
+    res = sweep(base, SweepSpec(grid=grid), workers=1, out_dir=out, resume=True,
+                write_runs=False, runner=never)
+    assert (res.n_run, res.n_failed) == (0, 0) and len(set(res.table["case_id"])) == 1
+    assert len(list((out / "cases").glob("*.json.replaced"))) == 1  # kept, out of the rows

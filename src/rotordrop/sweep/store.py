@@ -103,8 +103,12 @@ def rekey_rows(out: Path, cases: list[Any]) -> int:
     moved = 0
     for c in cases:
         old = old_ids.get(c.index)
-        if old is None or old == c.case_id or not row_path(out, old).exists() or (
-                row_path(out, c.case_id).exists()):
+        if old is None or old == c.case_id or not row_path(out, old).exists():
+            continue
+        if row_path(out, c.case_id).exists():
+            # Two former cases that now are one (they differed only in ignored settings): the
+            # one is recorded; the other's row is kept beside it, out of the study's rows.
+            row_path(out, old).rename(row_path(out, old).with_suffix(".json.replaced"))
             continue
         try:
             row = json.loads(row_path(out, old).read_text())
