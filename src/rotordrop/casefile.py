@@ -167,7 +167,8 @@ def _user_loc(loc: tuple[Any, ...], root: type[BaseModel], data: Any) -> list[st
     return out
 
 
-_SUBKEY = re.compile(r"^((?:stations|axial)(?:\.[A-Za-z0-9_*]+)*)(?: = (.+?))?: (.*)$", re.S)
+_SUBKEY = re.compile(
+    r"^((?:stations|axial|gravity_direction)(?:\.[A-Za-z0-9_*]+)*)(?: = (.+?))?: (.*)$", re.S)
 _BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
            "less_than_equal": "<="}
 
@@ -351,8 +352,19 @@ def unknown_dotted_key_text(key: str, root: type[BaseModel] = Config, data: Any 
         if part not in allowed:
             text = unknown_key_text(part, allowed)
             return text if where == key else f"{where!r}: {text}"
+        if isinstance(node, dict) and part not in node and root is Config and (
+                model := _model_of(data)):
+            # A key of the schema, but of another model than the case's.
+            text = f"not a key of model {model}'s {'.'.join(parts[:i]) or 'case'}"
+            return text if where == key else f"{where!r}: {text}"
         node = node.get(part) if isinstance(node, dict) else None
     return "unknown key"
+
+
+def _model_of(data: Any) -> str | None:
+    machine = data.get("machine") if isinstance(data, dict) else None
+    model = machine.get("model") if isinstance(machine, dict) else None
+    return model if isinstance(model, str) else None
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],

@@ -23,6 +23,7 @@ SCHEMA_VERSION = 2
 # The registry names of the models a case can name, and the paper's letters for them.
 MODEL_ALIASES = {"A": "rigid_3dof", "B": "rigid_5dof"}
 STATION_NAME_PATTERN = r"^[a-z][a-z0-9_]{0,31}$"
+VERTICAL = (0.0, 0.0, -1.0)  # gravity down the spin axis: the paper's vertical rotor
 
 
 def _strict_bool(cls: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
@@ -255,6 +256,12 @@ class _Machine(_Frozen):
         return tuple(out)
 
     @property
+    def gravity_vector_m_s2(self) -> tuple[float, float, float]:
+        """g times the gravity direction in the machine frame (z the spin axis, up)."""
+        d = getattr(self, "gravity_direction", VERTICAL)
+        return (self.gravity_m_s2 * d[0], self.gravity_m_s2 * d[1], self.gravity_m_s2 * d[2])
+
+    @property
     def axial_station(self) -> int:
         """Index of the station whose end face carries the weight."""
         a = self.axial.station
@@ -278,6 +285,21 @@ class Rigid3DOFMachine(_Machine):
     rotor: RotorConfig
     stations: tuple[StationConfig, ...] = Field(min_length=1, max_length=1)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _vertical(cls, data: Any) -> Any:
+        d = data.get("gravity_direction") if isinstance(data, dict) else None
+        if d is not None:
+            try:
+                vertical = tuple(float(c) for c in d) == VERTICAL
+            except (TypeError, ValueError):
+                vertical = False
+            if not vertical:
+                raise ValueError(f"gravity_direction = {d!r}: model rigid_3dof is the paper's "
+                                 "vertical rotor; a horizontal or inclined one is model rigid_5dof")
+            data = {k: v for k, v in data.items() if k != "gravity_direction"}
+        return data
+
     @model_validator(mode="after")
     def _station_above(self) -> Rigid3DOFMachine:
         if self.stations[0].height_m <= 0.0:
@@ -294,9 +316,17 @@ class Rigid5DOFMachine(_Machine):
     model: Literal["rigid_5dof"]
     rotor: Rotor5DOFConfig
     stations: tuple[StationConfig, ...] = Field(min_length=1, max_length=2)
+    gravity_direction: tuple[float, float, float] = Field(
+        default=VERTICAL, description="unit vector of gravity in the machine frame, "
+        "whose z is the spin axis (up the rotor, towards the first station): (0, 0, -1) the "
+        "paper's vertical rotor, (0, -1, 0) a horizontal one")
 
     @model_validator(mode="after")
     def _stations_above_below(self) -> Rigid5DOFMachine:
+        norm = sum(c * c for c in self.gravity_direction) ** 0.5
+        if abs(norm - 1.0) > 1e-9:
+            raise ValueError(f"gravity_direction = {list(self.gravity_direction)}: must be a unit "
+                             f"vector (its length is {norm:.9g})")
         if self.axial.end_face_friction != "torque":
             raise ValueError("axial.end_face_friction: model rigid_5dof supports 'torque' only")
         st = self.stations

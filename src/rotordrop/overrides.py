@@ -54,9 +54,9 @@ def apply_case_overrides(cfg: Config, overrides: dict[str, Any]) -> Config:
     if v1:
         d1 = downgrade(cfg)
         if d1 is None:
-            raise ConfigError([(k, v, f"a schema-1 key; this case has {len(cfg.machine.stations)} "
-                                "stations, which schema 1 cannot describe: use the schema-2 key "
-                                "(machine.stations.NAME.…)") for k, v in v1.items()])
+            raise ConfigError([(k, v, "a schema-1 key; schema 1 cannot describe this case (more "
+                                "than two stations, or gravity not down the spin axis): use the "
+                                "schema-2 key (machine.…)") for k, v in v1.items()])
         if problems := apply_overrides(d1, v1, ConfigV1):
             raise ConfigError(problems)
         names = tuple(s.name for s in cfg.machine.stations)

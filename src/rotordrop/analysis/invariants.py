@@ -45,8 +45,20 @@ def _arrays(ds, names) -> dict[str, np.ndarray]:
 def _energy_names(cfg: Config) -> list[str]:
     names = ["vz", "z", "spin_speed", "inner_ring_speed", "vx", "vy"]
     if cfg.model == "rigid_5dof":
-        names += ["vx0", "vy0", "tilt_rate_x", "tilt_rate_y"]
+        names += ["vx0", "vy0", "tilt_rate_x", "tilt_rate_y", "x0", "y0"]
     return names
+
+
+def gravity_energy(var, cfg: Config) -> np.ndarray:
+    """The rotor's gravity energy −m g·r_G per sample: m g z for a vertical rotor, and for model
+    B with gravity off the spin axis (``machine.gravity_direction``) the lateral part at the
+    centre of mass (x0, y0). ``var``: name → array of a block."""
+    gx, gy, gz = cfg.machine.gravity_vector_m_s2
+    m = cfg.machine.rotor.mass_kg
+    e = m * (-gz) * var["z"]
+    if gx or gy:
+        e = e - m * (gx * var["x0"] + gy * var["y0"])
+    return e
 
 
 def mechanical_energy(ds, cfg: Config) -> np.ndarray:
@@ -59,10 +71,10 @@ def mechanical_energy(ds, cfg: Config) -> np.ndarray:
     """
     var = _arrays(ds, _energy_names(cfg))
     r = cfg.machine.rotor
-    m, g = r.mass_kg, cfg.machine.gravity_m_s2
+    m = r.mass_kg
     sts = stations(cfg)
     ring = np.asarray(var["inner_ring_speed"]).reshape(len(var["vz"]), -1)
-    e = (0.5 * m * var["vz"] ** 2 + m * g * var["z"]
+    e = (0.5 * m * var["vz"] ** 2 + gravity_energy(var, cfg)
          + 0.5 * r.polar_inertia_kg_m2 * var["spin_speed"] ** 2
          + 0.5 * sts[0].bearing.ring_inertia_kg_m2 * ring[:, 0] ** 2)
     if cfg.model == "rigid_5dof":
@@ -142,11 +154,10 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
     scale = float(abs(e0) + w_u_max + abs(sum(last[f"energy_{k}"] for k in DISSIPATION_PATHS)))
     tol = ENERGY_BALANCE_TOLERANCE * max(scale, 1e-300)
     jp = cfg.machine.rotor.polar_inertia_kg_m2
-    m, g = cfg.machine.rotor.mass_kg, cfg.machine.gravity_m_s2
     d_min = {k: (np.inf, 0.0) for k in DISSIPATION_PATHS}
     worst, worst_t, finite = 0.0, 0.0, True
-    spin0 = other0 = z0 = None
-    wu_run, z_run = -np.inf, np.inf
+    spin0 = other0 = pe0 = None
+    wu_run, pe_run = -np.inf, np.inf
     spin_over = None
     for _, _, v in blocks(ds, names, station=None):
         t = v["time"]
@@ -162,15 +173,16 @@ def check_invariants(ds: xr.Dataset, cfg: Config, summary: dict[str, Any],
         if abs(residual[i]) > abs(worst):
             worst, worst_t = float(residual[i]), float(t[i])
         spin = v["spin_speed"]
+        pe = gravity_energy(v, cfg)
         if spin0 is None:
-            spin0, z0 = float(spin[0]), float(v["z"][0])
+            spin0, pe0 = float(spin[0]), float(pe[0])
             other0 = float(mech[0]) - 0.5 * jp * spin0 ** 2
         if spin_over is None:
             gain = 0.5 * jp * (spin ** 2 - spin0 ** 2)
             wu_acc = np.maximum.accumulate(np.maximum(v["work_unbalance"], wu_run))
-            z_acc = np.minimum.accumulate(np.minimum(v["z"], z_run))
-            wu_run, z_run = float(wu_acc[-1]), float(z_acc[-1])
-            available = other0 + wu_acc + m * g * (z0 - z_acc) + tol
+            pe_acc = np.minimum.accumulate(np.minimum(pe, pe_run))
+            wu_run, pe_run = float(wu_acc[-1]), float(pe_acc[-1])
+            available = other0 + wu_acc + (pe0 - pe_acc) + tol
             over = np.nonzero(gain > available)[0]
             if over.size:
                 spin_over = (float(spin[over[0]]), float(t[over[0]]))

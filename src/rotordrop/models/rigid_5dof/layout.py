@@ -78,10 +78,12 @@ _RIGID_PARAMS = (
     ("U_COUPLE", "kg m2", "couple unbalance (J_d − J_p) tau"),
     ("COS_COUPLE", "1", "cosine of the couple unbalance's phase"),
     ("SIN_COUPLE", "1", "sine of the couple unbalance's phase"),
-    ("GRAV", "m s-2", "gravity g"),
+    ("GRAV", "m s-2", "gravity along −z (the spin axis), g of a vertical rotor"),
     ("AXIAL_LITERAL", "1", "1: axial cylinder friction also during end-face contact"),
     ("HYST", "1", "stick-leaving hysteresis on the friction bound"),
     ("TAU_B", "s", "Baumgarte time of the stick drift correction"),
+    ("GRAV_X", "m s-2", "gravity along x (0 for a vertical rotor)"),
+    ("GRAV_Y", "m s-2", "gravity along y (0 for a vertical rotor)"),
 )
 _STATION_PARAMS = (
     ("H", "m", "signed height of the AB plane above the centre of mass (upper +l_u, lower −l_l)"),
@@ -103,7 +105,7 @@ _PARAM = {name: i for i, (name, _, _) in enumerate(PARAM_FIELDS_B)}
 (
     PB_MASS, PB_JD, PB_JP, PB_LOWER_ON, PB_COM_FIXED, PB_AXIAL_AT, PB_R_J, PB_R_E, PB_GAP_A,
     PB_E_STATIC, PB_COS_STATIC, PB_SIN_STATIC, PB_U_COUPLE, PB_COS_COUPLE, PB_SIN_COUPLE,
-    PB_GRAV, PB_AXIAL_LITERAL, PB_HYST, PB_TAU_B,
+    PB_GRAV, PB_AXIAL_LITERAL, PB_HYST, PB_TAU_B, PB_GRAV_X, PB_GRAV_Y,
 ) = range(len(_RIGID_PARAMS))
 PB_H_K = per_station(_PARAM, "H")
 PB_R_I_K = per_station(_PARAM, "R_I")

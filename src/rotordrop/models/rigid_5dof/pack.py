@@ -42,7 +42,10 @@ def parameters(cfg: Config, *, with_bearings: bool = True) -> np.ndarray:
     p[LB.PB_U_COUPLE] = m.couple_unbalance
     p[LB.PB_COS_COUPLE] = np.cos(r.couple_phase)
     p[LB.PB_SIN_COUPLE] = np.sin(r.couple_phase)
-    p[LB.PB_GRAV] = m.gravity_m_s2
+    g = m.gravity_vector_m_s2
+    p[LB.PB_GRAV] = -g[2]  # along −z: g itself for the paper's vertical rotor
+    p[LB.PB_GRAV_X] = g[0]
+    p[LB.PB_GRAV_Y] = g[1]
     p[LB.PB_AXIAL_LITERAL] = 1.0 if m.axial.cylinder_friction == "literal" else 0.0
     p[LB.PB_HYST] = cfg.solver.stick_hysteresis
     p[LB.PB_TAU_B] = cfg.solver.baumgarte_time_s

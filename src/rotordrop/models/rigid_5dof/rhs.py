@@ -97,6 +97,8 @@ from .layout import (
     PB_E_STATIC,
     PB_GAP_A,
     PB_GRAV,
+    PB_GRAV_X,
+    PB_GRAV_Y,
     PB_H_K,
     PB_HYST,
     PB_J_IR_K,
@@ -235,8 +237,9 @@ def evaluate_b(
         sqy -= sv[k][W_FN] * sv[k][W_NY]
         smx += h * sv[k][W_FN] * sv[k][W_NY]
         smy -= h * sv[k][W_FN] * sv[k][W_NX]
-    ax0 = (Fsx + sqx) * inv_m
-    ay0 = (Fsy + sqy) * inv_m
+    # Gravity's lateral part acts at the centre of mass (0 for a vertical rotor).
+    ax0 = (Fsx + sqx) * inv_m + p[PB_GRAV_X]
+    ay0 = (Fsy + sqy) * inv_m + p[PB_GRAV_Y]
     apx = ((Mcx + smx) - Jp * Om * wy) / Jd
     apy = ((Mcy + smy) + Jp * Om * wx) / Jd
 
@@ -350,8 +353,8 @@ def evaluate_b(
     dy[B_Y0] = y[B_VY0]
     dy[B_PX] = wx
     dy[B_PY] = wy
-    dy[B_VX0] = (Fsx + sqx) * inv_m
-    dy[B_VY0] = (Fsy + sqy) * inv_m
+    dy[B_VX0] = (Fsx + sqx) * inv_m + p[PB_GRAV_X]
+    dy[B_VY0] = (Fsy + sqy) * inv_m + p[PB_GRAV_Y]
     dy[B_WX] = ((Mcx + smx) - Jp * Om * wy) / Jd
     dy[B_WY] = ((Mcy + smy) + Jp * Om * wx) / Jd
     dy[B_Z] = vz
