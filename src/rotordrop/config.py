@@ -327,6 +327,10 @@ class Rigid5DOFMachine(_Machine):
         if abs(norm - 1.0) > 1e-9:
             raise ValueError(f"gravity_direction = {list(self.gravity_direction)}: must be a unit "
                              f"vector (its length is {norm:.9g})")
+        if self.gravity_direction[2] > 0.0:
+            raise ValueError(f"gravity_direction = {list(self.gravity_direction)}: its z part must "
+                             "be <= 0 (the end face that takes the weight is below the rotor; "
+                             "one above is not modelled)")
         if self.axial.end_face_friction != "torque":
             raise ValueError("axial.end_face_friction: model rigid_5dof supports 'torque' only")
         st = self.stations

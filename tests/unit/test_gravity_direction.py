@@ -57,3 +57,17 @@ def test_gravity_direction_is_a_unit_vector_and_a_model_rigid_5dof_setting():
     from rotordrop.sweep.spec import case_id_of
 
     assert case_id_of(horizontal) != case_id_of(b)
+
+
+def test_a_held_centre_of_mass_carries_lateral_gravity_in_its_constraint():
+    cfg = rd.load_preset("sun2021_b").with_overrides(
+        {"machine.gravity_direction": [0.0, -1.0, 0.0], "machine.rotor.center_of_mass_fixed": True,
+         "stop.t_end_s": 0.05})
+    res = rd.simulate(cfg)
+    assert res.is_valid, res.summary.get("invalid_reasons")
+    assert float(np.max(np.abs(res.dataset.y0.values))) == 0.0
+
+
+def test_gravity_pointing_up_the_spin_axis_is_refused():
+    with pytest.raises(ConfigError, match="z part must be <= 0"):
+        rd.load_preset("sun2021_b").with_overrides({"machine.gravity_direction": [0.6, 0.0, 0.8]})

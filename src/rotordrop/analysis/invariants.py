@@ -65,9 +65,10 @@ def mechanical_energy(ds, cfg: Config) -> np.ndarray:
     """Kinetic energy of rotor and inner rings plus the rotor's gravity energy, per sample.
 
     Model A (model.md Eq. 2.2, 2.4-2.8): ½ M_e |v_AB|² + ½ m ż² + m g z + ½ J_p Ω² + ½ J_IR β̇²
-    with M_e = J_d / l²; model B (Eq. 2.3): ½ m |v_G|² + ½ J_d |ψ̇|² + ½ m ż² + m g z + ½ J_p Ω²
-    + ½ J_IR β̇² per AB. The gyroscopic terms do no work. ``ds``: a run's dataset, or a block
-    of its variables (name → array; a station variable with a column per station).
+    with M_e = J_d / l²; model B (Eq. 2.3): ½ m |v_G|² + ½ J_d |ψ̇|² + ½ m ż² − m g ĝ·r_G + ½ J_p Ω²
+    + ½ J_IR β̇² per AB (−m g ĝ·r_G = m g z for the vertical rotor; ``gravity_energy``). The
+    gyroscopic terms do no work. ``ds``: a run's dataset, or a block of its variables (name →
+    array; a station variable with a column per station).
     """
     var = _arrays(ds, _energy_names(cfg))
     r = cfg.machine.rotor

@@ -237,9 +237,10 @@ def evaluate_b(
         sqy -= sv[k][W_FN] * sv[k][W_NY]
         smx += h * sv[k][W_FN] * sv[k][W_NY]
         smy -= h * sv[k][W_FN] * sv[k][W_NX]
-    # Gravity's lateral part acts at the centre of mass (0 for a vertical rotor).
-    ax0 = (Fsx + sqx) * inv_m + p[PB_GRAV_X]
-    ay0 = (Fsy + sqy) * inv_m + p[PB_GRAV_Y]
+    # Gravity's lateral part acts at the centre of mass (0 for a vertical rotor); a force, so
+    # that a centre held by its constraint (inv_m = 0) stays held.
+    ax0 = (Fsx + sqx + m * p[PB_GRAV_X]) * inv_m
+    ay0 = (Fsy + sqy + m * p[PB_GRAV_Y]) * inv_m
     apx = ((Mcx + smx) - Jp * Om * wy) / Jd
     apy = ((Mcy + smy) + Jp * Om * wx) / Jd
 
@@ -353,8 +354,8 @@ def evaluate_b(
     dy[B_Y0] = y[B_VY0]
     dy[B_PX] = wx
     dy[B_PY] = wy
-    dy[B_VX0] = (Fsx + sqx) * inv_m + p[PB_GRAV_X]
-    dy[B_VY0] = (Fsy + sqy) * inv_m + p[PB_GRAV_Y]
+    dy[B_VX0] = (Fsx + sqx + m * p[PB_GRAV_X]) * inv_m
+    dy[B_VY0] = (Fsy + sqy + m * p[PB_GRAV_Y]) * inv_m
     dy[B_WX] = ((Mcx + smx) - Jp * Om * wy) / Jd
     dy[B_WY] = ((Mcy + smy) + Jp * Om * wx) / Jd
     dy[B_Z] = vz
