@@ -125,13 +125,6 @@ def _models_at(loc: tuple[Any, ...], root: type[BaseModel] = Config) -> list[typ
     return [] if item_next else models
 
 
-def _model_at(loc: tuple[Any, ...], root: type[BaseModel] = Config) -> type[BaseModel] | None:
-    """The pydantic model class that the location (without the last part) points into (the
-    first of a union)."""
-    models = _models_at(loc, root)
-    return models[0] if models else None
-
-
 def _fields_at(loc: tuple[Any, ...], root: type[BaseModel]) -> list[str]:
     names: list[str] = []
     for m in _models_at(loc, root):
