@@ -19,15 +19,17 @@ CTF = "machine.stations.upper.bearing.friction_torque_coefficient"
 
 def main() -> int:
     import rotordrop as rd
-    from rotordrop.estimate import backward_threshold, estimate
+    from rotordrop.estimate import backward_onset, estimate
     from rotordrop.estimate_sbi import record_statistics
     from rotordrop.record import synth_record
 
     cfg = rd.load_preset("sun2021")
-    threshold = backward_threshold(cfg, start=0.01)
+    onset = backward_onset(cfg)
+    threshold = onset.threshold
     rng = np.random.default_rng(2026)
     covered, above, n_back, widths = 0, 0, 0, []
-    print(f"backward threshold of the case: c_Tf = {threshold:.4g}")
+    print(f"backward onset of the case: c_Tf = {threshold:.4g} ({onset.backward_share:.0%} of "
+          f"{onset.drops} touchdowns backward there, none at {onset.last_all_forward:.4g})")
     print("truth    regime    interval            covers  above threshold")
     for i in range(N_RECORDS):
         ctf = float(np.exp(rng.uniform(np.log(0.05), np.log(3.0))))
@@ -38,8 +40,9 @@ def main() -> int:
                            quantum_m=1e-7, spin_noise_rad_s=0.02)
         back = record_statistics(rec, cfg)[0] > 0.5
         try:
-            e = estimate(rec, cfg, route="simulation", margin=False)[
-                "friction_torque_coefficient"]
+            out = estimate(rec, cfg, route="simulation")
+            e = out["friction_torque_coefficient"]
+            assert out["health_margin"]["backward_threshold"] == threshold
         except ValueError as exc:
             print(f"{ctf:<8.4g} refused: {exc}")
             continue
@@ -52,10 +55,18 @@ def main() -> int:
         print(f"{ctf:<8.4g} {'backward' if back else 'forward ':9} {e['low']:.4g} … "
               f"{e['high']:.4g}{'+' if e['open_above'] else ' '}   {'yes' if ok else 'NO ':6}  "
               f"{('yes' if e['low'] >= threshold else 'NO') if back else '-'}"
-              f"{'' if e['matched'] else '   (no drop matched: its regime span)'}")
+              f"{'' if e['matched'] else '   (no drop matched: its regime span)'}"
+              f"{_raised(e)}")
     print(f"\ncovered {covered} of {N_RECORDS}; backward records {n_back}, their intervals "
           f"above the threshold {above} of {n_back}; median high/low {np.median(widths):.3g}")
     return 0
+
+
+def _raised(e: dict) -> str:
+    """A note where the interval's lower end was raised to the backward onset."""
+    if "low_before_onset" not in e:
+        return ""
+    return f"   (from {e['low_before_onset']:.4g}, raised to the onset)"
 
 
 if __name__ == "__main__":

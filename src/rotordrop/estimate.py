@@ -221,13 +221,19 @@ def estimate(record: Record, cfg: Config, *, correct_bias: bool = True,
                    "duration_s": float(record.time_s[-1] - record.time_s[0]),
                    "source": record.meta.get("source", "")}}
     if margin:
-        threshold = backward_threshold(cfg, start=max(final.high, 1e-3))
+        # From the grid's base, not from the estimate: in the band of mixed outcomes a machine
+        # that whirled forward in this drop may whirl backward in the next, and the margin
+        # then says so (negative).
+        onset = backward_onset(cfg)
+        threshold = onset.threshold
         out["health_margin"] = {
-            "backward_threshold": threshold,
+            **onset.as_dict(),
             "margin": threshold - final.estimate,
             "margin_low": threshold - final.high,  # the worse end of the estimate's interval
             "threshold_over_estimate": threshold / final.estimate if final.estimate > 0
-            else math.inf}
+            else math.inf,
+            "record_whirls_backward": False,
+            "threshold_inside_interval": bool(final.low <= threshold <= final.high)}
     return out
 
 
@@ -249,48 +255,132 @@ def _simulation_route(record: Record, cfg: Config, margin: bool, why_not_direct:
         backward = record_statistics(record, cfg)[0] > 0.5
         # The route's interval is wide, and the threshold may lie inside it: the search starts
         # at the grid's base, so that it finds the first backward c_Tf whatever the interval.
-        threshold = backward_threshold(cfg, start=THRESHOLD_BASE)
-        m = {"backward_threshold": threshold, "margin": threshold - e["estimate"],
+        onset = backward_onset(cfg)
+        threshold = onset.threshold
+        if backward and e["low"] < threshold <= e["high"]:
+            # Below the onset no touchdown whirls backward, so no c_Tf there gives this
+            # record: the interval starts at it (the pair of grid points that spans the
+            # record's statistics may straddle the onset), and so does the estimate.
+            _raise_low(e, threshold)
+        m = {**onset.as_dict(), "margin": threshold - e["estimate"],
              "threshold_over_estimate": threshold / e["estimate"],
              "record_whirls_backward": bool(backward),
-             "threshold_inside_interval": bool(e["low"] <= threshold <= e["high"])}
+             # a backward record's interval may start at the onset: that is not inside it
+             "threshold_inside_interval": bool(
+                 (e["low"] < threshold if backward else e["low"] <= threshold)
+                 and threshold <= e["high"])}
         if not e["open_above"]:  # an open interval's upper end is the grid's, no bound
             m["margin_low"] = threshold - e["high"]
         out["health_margin"] = m
     return out
 
 
+def _raise_low(e: dict[str, Any], low: float) -> None:
+    """The simulation route's interval ``e`` raised to start at ``low`` (inside it), its
+    estimate the grid point of the largest likelihood left in it, or ``low`` where none is."""
+    grid, ll = np.asarray(e["grid"]), np.asarray(e["synthetic_log_likelihood"])
+    inside = np.flatnonzero((grid >= low * (1 - 1e-12)) & (grid <= e["high"] * (1 + 1e-12)))
+    e["low_before_onset"] = e["low"]
+    e["low"] = float(low)
+    e["open_below"] = False
+    if e["estimate"] < low:
+        e["estimate"] = float(grid[inside[np.argmax(ll[inside])]]) if inside.size else float(low)
+    e["method"] += ", its lower end raised to the backward onset"
+
+
 # The c_Tf grid a threshold search walks (relative steps): fine enough to place the onset
-# within a few per cent, coarse enough for seconds of simulation.
+# within a few per cent, coarse enough for seconds of simulation. It walks in strides of
+# THRESHOLD_STRIDE grid steps, then back over the last stride one step at a time.
 THRESHOLD_STEP = 1.08
+THRESHOLD_STRIDE = 5
 THRESHOLD_BASE = 0.01
 THRESHOLD_MAX = 10.0
+THRESHOLD_DROPS = 8  # touchdowns per c_Tf: the case's own start and perturbed ones
 
 
-def backward_threshold(cfg: Config, start: float) -> float:
-    """The smallest c_Tf at or above ``start`` (on the grid ``THRESHOLD_BASE`` ×
-    ``THRESHOLD_STEP``^k) at which
-    the machine's case whirls backward by the paper's rule at its check time (the runs stop
-    there), inf if none below ``THRESHOLD_MAX``. Between forward and backward a band of mixed
-    outcomes may lie (model.md §7.4): this is where backward whirl first appears, the margin's
-    conservative end."""
+@dataclass
+class Onset:
+    """Where the machine starts to whirl backward: the smallest grid c_Tf at which one of the
+    touchdowns does (inf if none up to ``THRESHOLD_MAX``), the share of them that do there,
+    and the largest grid c_Tf below it where none did."""
+
+    threshold: float
+    backward_share: float
+    last_all_forward: float
+    drops: int
+
+    @property
+    def open_below(self) -> bool:
+        """True when the search's first point already whirls backward: the onset lies there
+        or below, unplaced."""
+        return not math.isfinite(self.last_all_forward) and math.isfinite(self.threshold)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"backward_threshold": self.threshold,
+                "backward_share_at_threshold": self.backward_share,
+                "last_all_forward": self.last_all_forward, "threshold_drops": self.drops,
+                "threshold_open_below": self.open_below}
+
+
+def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
+                   n_drops: int = THRESHOLD_DROPS, seed: int = 0) -> Onset:
+    """The c_Tf at which the machine's case starts to whirl backward, by the paper's rule at
+    its check time (the runs stop there): the smallest point of the grid ``THRESHOLD_BASE`` ×
+    ``THRESHOLD_STEP``^k at or above ``start`` at which any of ``n_drops`` touchdowns (the
+    case's own start and ``n_drops`` − 1 perturbed as the simulation route's are,
+    ``estimate_sbi.perturbed_touchdowns``) whirls backward.
+
+    Between forward and backward lies a band of mixed outcomes (model.md §7.4), where a drop's
+    outcome turns on its touchdown state: a machine whose c_Tf lies in it may whirl forward in
+    one drop and backward in the next. The onset is the band's lower end, the margin's
+    conservative end, as resolved by the drops: a point where fewer than one drop in
+    ``n_drops`` whirls backward may pass for forward."""
     from .api import simulate
+    from .estimate_sbi import perturbed_touchdowns
 
+    if n_drops < 1:
+        raise ValueError(f"n_drops = {n_drops}: at least 1 (the case's own start)")
     keys = [f"machine.stations.{st.name}.bearing.friction_torque_coefficient"
             for st in stations(cfg)]
-    check = cfg.stop.whirl_check_time_s
+    base = cfg.with_overrides({"stop.t_end_s": cfg.stop.whirl_check_time_s,
+                               "stop.stop_on_backward_whirl": False})
+    starts = [{}, *perturbed_touchdowns(cfg, n_drops - 1, seed)] if n_drops > 1 else [{}]
+
+    def backward(k: int, every: bool = False) -> int:
+        """How many touchdowns at grid point k whirl backward (stopping at the first unless
+        ``every``)."""
+        ctf = THRESHOLD_BASE * THRESHOLD_STEP ** k
+        n = 0
+        for over in starts:
+            res = simulate(base.with_overrides({**over, **{key: ctf for key in keys}}))
+            n += res.summary.get("whirl_direction") == "backward"
+            if n and not every:
+                break
+        return n
+
     # A grid anchored at THRESHOLD_BASE, not at ``start``: the answer for a machine is the same
-    # whatever the estimate it starts from (in the band of mixed outcomes it depends on the
-    # grid's points).
-    k = max(math.ceil(math.log(start / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) - 1e-9), 0)
-    ctf = THRESHOLD_BASE * THRESHOLD_STEP ** k
-    while ctf <= THRESHOLD_MAX:
-        res = simulate(cfg.with_overrides({**{k: ctf for k in keys}, "stop.t_end_s": check,
-                                           "stop.stop_on_backward_whirl": False}))
-        if res.summary.get("whirl_direction") == "backward":
-            return float(ctf)
-        ctf *= THRESHOLD_STEP
-    return math.inf
+    # whatever the estimate it starts from.
+    k0 = max(math.ceil(math.log(start / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) - 1e-9), 0)
+    k_max = math.floor(math.log(THRESHOLD_MAX / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) + 1e-9)
+    k, prev = k0, None
+    while k <= k_max and not backward(k):
+        prev, k = k, k + THRESHOLD_STRIDE
+    if k > k_max:  # the stride stepped over the grid's end: its last points walked one by one
+        k = next((j for j in range(k0 if prev is None else prev + 1, k_max + 1) if backward(j)),
+                 None)
+        if k is None:
+            return Onset(math.inf, 0.0, THRESHOLD_BASE * THRESHOLD_STEP ** k_max, n_drops)
+    elif prev is not None:  # back over the last stride, one grid step at a time
+        k = next((j for j in range(prev + 1, k) if backward(j)), k)
+    last = THRESHOLD_BASE * THRESHOLD_STEP ** (k - 1) if k > k0 else math.nan
+    return Onset(float(THRESHOLD_BASE * THRESHOLD_STEP ** k), backward(k, every=True) / n_drops,
+                 float(last), n_drops)
+
+
+def backward_threshold(cfg: Config, start: float = THRESHOLD_BASE, **kwargs: Any) -> float:
+    """``backward_onset(cfg, start, …).threshold``: the c_Tf at which the machine starts to
+    whirl backward."""
+    return backward_onset(cfg, start, **kwargs).threshold
 
 
 def _route_bias(record: Record, cfg: Config, ctf: float) -> float:

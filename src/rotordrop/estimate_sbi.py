@@ -37,6 +37,7 @@ STAT_NAMES = ("backward_share", "whirl_ratio", "spin_decay_per_s", "eccentricity
 # record's statistic against their range (the sensors' noise and a drop's own variation)
 SPREAD_FLOOR = (0.05, 0.05, 1e-4, 0.03)
 PHASE = "uniform:0:6.283185307179586"  # an unbalance's phase, unknown at a drop
+OFFSET_SPREAD_M = 2e-05  # the spread of the journal's offset at the drop (each axis)
 
 
 def record_statistics(record: Record, cfg: Config) -> np.ndarray:
@@ -77,7 +78,6 @@ def simulation_estimate(record: Record, cfg: Config, *, grid=GRID, n_drops: int 
     from .api import simulate
     from .reconstruct import _noise
     from .record import station_planes, synth_record
-    from .sweep.spec import SweepSpec, expand
 
     if n_drops < 2 or len(grid) < 2:
         raise ValueError(f"n_drops = {n_drops}, {len(grid)} grid points: the route needs at "
@@ -99,16 +99,7 @@ def simulation_estimate(record: Record, cfg: Config, *, grid=GRID, n_drops: int 
                                "initial_state.spin_speed_rad_s": spin0})
     # The same perturbed touchdowns at every point (common random numbers), around the case's
     # own start.
-    s0 = cfg.initial_state
-    perturb = {"initial_state.x_m": f"normal:{s0.x_m}:2e-05",
-               "initial_state.y_m": f"normal:{s0.y_m}:2e-05"}
-    phases = (("machine.rotor.unbalance_phase_rad",) if cfg.model == "rigid_3dof" else
-              ("machine.rotor.static_unbalance_phase_rad",
-               "machine.rotor.couple_unbalance_phase_rad"))
-    for key in phases:  # the unbalances' phases (a free rotor's static and couple ones)
-        perturb[key] = PHASE
-    draws = SweepSpec(random=perturb, n_samples=n_drops, seed=seed)
-    samples = [c.overrides for c in expand(base, draws)]
+    samples = perturbed_touchdowns(cfg, n_drops, seed)
     loglik = []
     spreads = []
     for ctf in grid:
@@ -156,6 +147,24 @@ def simulation_estimate(record: Record, cfg: Config, *, grid=GRID, n_drops: int 
             "synthetic_log_likelihood": ll.tolist(),
             "record_statistics": dict(zip(STAT_NAMES, s_rec.tolist(), strict=True)),
             "drop_statistics": [S.tolist() for S in spreads], "drops_per_point": n_drops}
+
+
+def perturbed_touchdowns(cfg: Config, n_drops: int, seed: int = 0) -> list[dict[str, Any]]:
+    """``n_drops`` touchdowns around the case's own start, as overrides of it: the offset at the
+    drop perturbed by 20 µm (normal, each axis) and the unbalances' phases (a rigid rotor's;
+    a free rotor's static and couple ones) drawn uniformly, as a drop's are unknown."""
+    from .sweep.spec import SweepSpec, expand
+
+    s0 = cfg.initial_state
+    perturb = {"initial_state.x_m": f"normal:{s0.x_m}:{OFFSET_SPREAD_M}",
+               "initial_state.y_m": f"normal:{s0.y_m}:{OFFSET_SPREAD_M}"}
+    phases = {"rigid_3dof": ("machine.rotor.unbalance_phase_rad",),
+              "rigid_5dof": ("machine.rotor.static_unbalance_phase_rad",
+                             "machine.rotor.couple_unbalance_phase_rad")}.get(cfg.model, ())
+    for key in phases:
+        perturb[key] = PHASE
+    draws = SweepSpec(random=perturb, n_samples=n_drops, seed=seed)
+    return [c.overrides for c in expand(cfg, draws)]
 
 
 def _spanned(s_rec: np.ndarray, S: np.ndarray, backward: bool) -> bool:

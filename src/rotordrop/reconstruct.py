@@ -60,20 +60,35 @@ class Reconstruction:
     q: float
     noise_m: float
     meta: dict[str, Any] = field(default_factory=dict)
+    # A supported station's force on its support (what its mount passes to the frame), where
+    # the record has that station's housing accelerometers
+    support_force_N: dict[str, np.ndarray] = field(default_factory=dict)
+    support_force_sd_N: dict[str, np.ndarray] = field(default_factory=dict)
 
     def frame(self):
-        """The forces as a pandas DataFrame (time_s, normal_force_<station>_N, …_sd_N)."""
+        """The forces as a pandas DataFrame (time_s, normal_force_<station>_N, …_sd_N, and
+        support_force_<station>_N, …_sd_N where there are)."""
         import pandas as pd
 
         cols: dict[str, np.ndarray] = {"time_s": self.time_s}
         for st in self.normal_force_N:
             cols[f"normal_force_{st}_N"] = self.normal_force_N[st]
             cols[f"normal_force_sd_{st}_N"] = self.normal_force_sd_N[st]
+        for st in self.support_force_N:
+            cols[f"support_force_{st}_N"] = self.support_force_N[st]
+            cols[f"support_force_sd_{st}_N"] = self.support_force_sd_N[st]
         return pd.DataFrame(cols)
 
     def summary(self) -> dict[str, Any]:
-        return {"q": self.q, "noise_m": self.noise_m,
-                "impacts": {st: list(v) for st, v in self.impacts.items()}, **self.meta}
+        out = {"q": self.q, "noise_m": self.noise_m,
+               "impacts": {st: list(v) for st, v in self.impacts.items()}, **self.meta}
+        if self.support_force_N:
+            out["support_force_max_N"] = {
+                st: {"peak_N": float(f.max()),
+                     "peak_sd_N": float(self.support_force_sd_N[st][int(np.argmax(f))]),
+                     "peak_time_s": float(self.time_s[int(np.argmax(f))])}
+                for st, f in self.support_force_N.items()}
+        return out
 
 
 @dataclass
@@ -91,6 +106,8 @@ class _Rotor:
     unbalance: Any  # Ω, θ → (n, n_u): ṡ per unbalance state (each U cos φ, U sin φ)
     unbalance_var: np.ndarray  # their prior variances: a phase unknown, U²/2 each
     unbalance_scale: np.ndarray  # their units (the magnitudes; 1 where there is none)
+    point: Any  # height z → (2, n): the rotor's axis at z (x, y) from its states
+    unbalance_case: np.ndarray  # the unbalance states the case's phases give
 
 
 def _rotor(cfg: Config, record: Record, heights: dict[str, float]) -> _Rotor:
@@ -122,14 +139,19 @@ def _rotor(cfg: Config, record: Record, heights: dict[str, float]) -> _Rotor:
             return np.array([[0, 0], [0, 0], [c[0], s_[0]], [c[1], s_[1]]]) / me
 
         # the AB point of a rotor pivoting about its centre: a plane at height z sees z/h of it
-        H = {k: np.array([[z / h, 0, 0, 0], [0, z / h, 0, 0]], dtype=float)
-             for k, z in heights.items()}
+        def point(z: float) -> np.ndarray:
+            return np.array([[z / h, 0, 0, 0], [0, z / h, 0, 0]], dtype=float)
+
         scale = np.array([LENGTH_UNIT_M] * 2 + [LENGTH_UNIT_M / TIME_UNIT_S] * 2)
-        return _Rotor(4, A0, Ag, B, scale, H, known, unbalance,
-                      np.array([U, U]) ** 2 / 2.0, np.array([U, U]))
-    if cfg.model != "rigid_5dof" or any(st.support is not None for st in sts):
+        ph = r.unbalance_phase_rad
+        return _Rotor(4, A0, Ag, B, scale, {k: point(z) for k, z in heights.items()}, known,
+                      unbalance, np.array([U, U]) ** 2 / 2.0, np.array([U, U]), point,
+                      U * np.array([math.cos(ph), math.sin(ph)]))
+    if cfg.model != "rigid_5dof":
         raise ValueError(f"machine.model = {cfg.model!r}: the reconstruction has the rigid "
-                         "rotor's equations (rigid_3dof, rigid_5dof without supports)")
+                         "rotor's equations (rigid_3dof, rigid_5dof)")
+    # A station's support (its housing on a spring-damper) does not enter the rotor's own
+    # equations: the contact force acts on the journal wherever the housing is.
     # s = (x0, y0, ψx, ψy, vx0, vy0, ωx, ωy); a station's point (x0 + h ψy, y0 − h ψx)
     mass, jd, jp = r.mass_kg, r.transverse_inertia_kg_m2, r.polar_inertia_kg_m2
     inv_m = 0.0 if r.center_of_mass_fixed else 1.0 / mass
@@ -165,13 +187,30 @@ def _rotor(cfg: Config, record: Record, heights: dict[str, float]) -> _Rotor:
         out[7, 2], out[7, 3] = c[0] / jd, s_[0] / jd
         return out
 
-    H = {k: np.array([[1, 0, 0, z, 0, 0, 0, 0], [0, 1, -z, 0, 0, 0, 0, 0]], dtype=float)
-         for k, z in heights.items()}
     reach = float(np.max(np.abs(hs)))
     scale = np.array([LENGTH_UNIT_M] * 2 + [LENGTH_UNIT_M / reach] * 2
                      + [LENGTH_UNIT_M / TIME_UNIT_S] * 2 + [LENGTH_UNIT_M / reach / TIME_UNIT_S] * 2)
-    return _Rotor(8, A0, Ag, B, scale, H, known, unbalance,
-                  np.array([es, es, uc, uc]) ** 2 / 2.0, np.array([es, es, uc, uc]))
+    u_var, u_scale = np.array([es, es, uc, uc]) ** 2 / 2.0, np.array([es, es, uc, uc])
+    ps, pc = r.static_unbalance_phase_rad, r.couple_phase
+    u_case = np.array([es * math.cos(ps), es * math.sin(ps), uc * math.cos(pc),
+                       uc * math.sin(pc)])
+    keep, ukeep = np.arange(8), np.arange(4)
+    if r.center_of_mass_fixed:
+        # Its centre held, the rotor only tilts: the centre's states (and the static
+        # unbalance, whose force the pivot takes) drop out, else the filter would carry
+        # states no sensor can tell from the tilt.
+        keep, ukeep = np.array([2, 3, 6, 7]), np.array([2, 3])
+    sub = np.ix_(keep, keep)
+
+    def point(z: float) -> np.ndarray:
+        return np.array([[1, 0, 0, z, 0, 0, 0, 0], [0, 1, -z, 0, 0, 0, 0, 0]],
+                        dtype=float)[:, keep]
+
+    return _Rotor(keep.size, A0[sub], Ag[sub], B[keep], scale[keep],
+                  {k: point(z) for k, z in heights.items()},
+                  lambda om, th: known(om, th)[keep],
+                  lambda om, th: unbalance(om, th)[np.ix_(keep, ukeep)],
+                  u_var[ukeep], u_scale[ukeep], point, u_case[ukeep])
 
 
 def _unit_unbalance(om: float, th: float) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -204,6 +243,11 @@ def _windows(record: Record, cfg: Config, sigma: float) -> np.ndarray:
     pad = max(1, round(WINDOW_PAD_S / dt))
     out = []
     for st in stations(cfg):
+        if st.support is not None:
+            # Its housing moves, and the sensors see the journal against the frame: where the
+            # bearing can touch is not known from them, so the window is the whole record.
+            out.append(np.ones(record.time_s.size, dtype=bool))
+            continue
         x, y = (uniform_filter1d(a, 5) for a in at.planes[st.name])
         near_wall = np.hypot(x, y) > st.clearance_m - 3.0 * sigma - 1e-6
         out.append(maximum_filter1d(near_wall.astype(np.int8), 2 * pad + 1) > 0)
@@ -225,8 +269,17 @@ def _discrete(A: np.ndarray, Qc: np.ndarray, dt: float) -> tuple[np.ndarray, np.
     return phi, 0.5 * (Q + Q.T)
 
 
+def spin_angle(record: Record, cfg: Config) -> np.ndarray:
+    """The spin angle θ at each sample: the tachometer's speed integrated (trapezoidal) from
+    the case's initial angle at the record's first sample."""
+    om = record.spin_speed_rad_s
+    theta = np.concatenate([[0.0], np.cumsum(0.5 * (om[1:] + om[:-1]) * np.diff(record.time_s))])
+    return theta + cfg.initial_state.spin_angle_rad
+
+
 def _run(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: np.ndarray, q: float,
-         planes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+         planes: list[str], phase_known: bool, theta: np.ndarray
+         ) -> tuple[np.ndarray, np.ndarray]:
     """The filter and the smoother over the record: the smoothed states and covariances (SI)."""
     n_st = windows.shape[1]
     nf = 2 * n_st
@@ -237,8 +290,6 @@ def _run(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: np.nda
     N = t.size
     om = record.spin_speed_rad_s
     dt_all = np.diff(t)
-    theta = np.concatenate([[0.0], np.cumsum(0.5 * (om[1:] + om[:-1]) * dt_all)])
-    theta += cfg.initial_state.spin_angle_rad
     # scaled: s = D z, time in TIME_UNIT_S
     u_scale = np.where(rot.unbalance_scale > 0.0, rot.unbalance_scale, 1.0)
     D = np.concatenate([rot.scale, [FORCE_UNIT_N] * nf, [FORCE_UNIT_N / TIME_UNIT_S] * nf,
@@ -248,8 +299,12 @@ def _run(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: np.nda
     R = np.eye(H.shape[0]) * sigma ** 2
     z = np.zeros(n)
     # The first sample fixes the positions (a least-squares start), velocities free.
+    u_var = rot.unbalance_var / u_scale ** 2
+    if phase_known:  # the case's phases against the tachometer's angle: held to round-off
+        z[n0:] = rot.unbalance_case / u_scale
+        u_var = u_var * 1e-12
     P = np.diag(np.concatenate([np.full(rot.n, 1e6), np.full(nf, 1e-4), np.full(nf, 1e-4),
-                                rot.unbalance_var / u_scale ** 2]))
+                                u_var]))
     P[: rot.n // 2, : rot.n // 2] = np.eye(rot.n // 2) * 1e2
     cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
     phi = np.eye(n)
@@ -310,7 +365,8 @@ def _run(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: np.nda
 
 
 def _smoothed(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: np.ndarray,
-              q: float, planes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+              q: float, planes: list[str], phase_known: bool = False
+              ) -> tuple[np.ndarray, np.ndarray]:
     """The smoothed states and the forces' covariances (their block alone), segment by
     segment: ``SEGMENT_SAMPLES`` each, overlapping by ``OVERLAP_SAMPLES`` on either side,
     whose ends (the filter settling) are dropped; so that the filter's memory is bounded and
@@ -319,12 +375,13 @@ def _smoothed(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: n
     nf = 2 * windows.shape[1]
     f0 = rot.n  # the force states' place
     zs_all = ps_all = None
+    theta = spin_angle(record, cfg)
     start = 0
     while start < N:
         stop = min(N, start + SEGMENT_SAMPLES)
         a, b = max(0, start - OVERLAP_SAMPLES), min(N, stop + OVERLAP_SAMPLES)
         part = record.sliced(a, b)
-        zs, Ps = _run(rot, part, cfg, sigma, windows[a:b], q, planes)
+        zs, Ps = _run(rot, part, cfg, sigma, windows[a:b], q, planes, phase_known, theta[a:b])
         if zs_all is None:
             zs_all = np.zeros((N, zs.shape[1]))
             ps_all = np.zeros((N, nf, nf))
@@ -334,9 +391,15 @@ def _smoothed(rot: _Rotor, record: Record, cfg: Config, sigma: float, windows: n
     return zs_all, ps_all
 
 
-def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None
-                       ) -> Reconstruction:
-    """Each station's contact normal force from the record's motion (module docstring)."""
+def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None,
+                       unbalance_phase_known: bool = False) -> Reconstruction:
+    """Each station's contact normal force from the record's motion (module docstring).
+
+    ``unbalance_phase_known``: the unbalances' phases are the case's, against the spin angle
+    the tachometer gives from the case's initial angle at the record's first sample (a
+    keyphasor and a balancing record); else they are unknown. In a whirl synchronous with the
+    spin, the contact force and the unbalance turn together, and only a known phase tells them
+    apart (docs/estimate.md, "Contact forces")."""
     heights = plane_heights(record, cfg)
     rot = _rotor(cfg, record, heights)
     sigma = _noise(record)
@@ -346,31 +409,98 @@ def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None
     windows = _windows(record, cfg, sigma)
     calib: dict[str, Any] = {}
     if q is None:
-        q, calib = calibrate_q(cfg, record.rate_hz, sigma, planes, heights)
-    zs, Ps = _smoothed(rot, record, cfg, sigma, windows, q, planes)
+        q, calib = calibrate_q(cfg, record.rate_hz, sigma, planes, heights,
+                               unbalance_phase_known)
+    zs, Ps = _smoothed(rot, record, cfg, sigma, windows, q, planes, unbalance_phase_known)
     sts = stations(cfg)
     fn, sd, impacts = {}, {}, {}
+    fs, fs_sd = {}, {}
+    # the unbalance's bound (unknown phase): the smoothed unbalance states follow the forces'
+    confounded = (unbalance_bound(cfg, zs[:, rot.n + 4 * len(sts):])
+                  * record.spin_speed_rad_s[:, None] ** 2)
     for k, st in enumerate(sts):
         # the journal's point at the station: the smoothed rotor states through H
-        Hk = (np.array([[1, 0, 0, 0], [0, 1, 0, 0]], dtype=float)
-              if cfg.model == "rigid_3dof" else
-              np.array([[1, 0, 0, st.height_m, 0, 0, 0, 0],
-                        [0, 1, -st.height_m, 0, 0, 0, 0, 0]], dtype=float))
-        pos = zs[:, : rot.n] @ Hk.T
+        i = rot.n + 2 * k
+        if st.support is None:
+            pos = zs[:, : rot.n] @ rot.point(st.height_m).T
+        else:
+            # The housing moves (by more than the clearance on a soft mount), so the journal's
+            # place against the frame does not give the contact's normal: the force's own
+            # direction does, |F| = F_n √(1 + (friction/F_n)²), high by at most 1 − √(1 + μ²)
+            # (0.5 % at μ = 0.1).
+            pos = -zs[:, i : i + 2]
         rr = np.hypot(pos[:, 0], pos[:, 1])
         nx, ny = pos[:, 0] / np.maximum(rr, 1e-300), pos[:, 1] / np.maximum(rr, 1e-300)
-        i = rot.n + 2 * k
         f = -(zs[:, i] * nx + zs[:, i + 1] * ny)
         j = 2 * k  # in the forces' block
         var = nx * nx * Ps[:, j, j] + ny * ny * Ps[:, j + 1, j + 1] + 2 * nx * ny * Ps[:, j, j + 1]
         s = np.sqrt(np.maximum(var, 0.0))
         if calib:  # the calibration's own peak error, in quadrature
             s = np.hypot(s, calib["peak_error_rms"] * np.maximum(f, 0.0))
+        s_detect = s  # an impact stands out of the filter's own band
+        if not unbalance_phase_known:
+            # A whirl synchronous with the spin trades contact force for unbalance, and the
+            # random-walk model's covariance does not see it: a bound on that trade
+            # (``unbalance_bound``) is added where a force can act, as 1 σ.
+            s = np.where(windows[:, k], np.hypot(s, confounded[:, k]), s)
         fn[st.name], sd[st.name] = f, s
-        impacts[st.name] = _impacts(record.time_s, f, s, windows[:, k])
-    return Reconstruction(record.time_s, fn, sd, impacts, float(q), sigma,
-                          {"model": cfg.model, "planes": planes, "q_grid": list(Q_GRID),
-                           "band": "1 sigma", "calibration": calib})
+        impacts[st.name] = _impacts(record.time_s, f, s, windows[:, k], s_detect)
+        if st.support is not None and st.name in record.housing_acceleration_m_s2:
+            fs[st.name], fs_sd[st.name] = _support_force(
+                st.support.mass_kg, record.housing_acceleration_m_s2[st.name],
+                zs[:, i : i + 2], Ps[:, j : j + 2, j : j + 2],
+                calib.get("peak_error_rms", 0.0))
+            if not unbalance_phase_known:
+                fs_sd[st.name] = np.hypot(fs_sd[st.name], confounded[:, k])
+    meta = {"model": cfg.model, "planes": planes, "q_grid": list(Q_GRID), "band": "1 sigma",
+            "calibration": calib, "unbalance_phase_known": unbalance_phase_known}
+    if supported := [st.name for st in sts if st.support is not None]:
+        meta["whole_record_windows"] = supported
+    return Reconstruction(record.time_s, fn, sd, impacts, float(q), sigma, meta, fs, fs_sd)
+
+
+def unbalance_bound(cfg: Config, estimated: np.ndarray) -> np.ndarray:
+    """(N, n_st): per sample and station, a bound (kg m; times Ω² a force) on how much of the
+    unbalance a smoother with its phase unknown may have taken for contact force, or the
+    other way. The unbalance states' error is at most |Û| + U (the estimate's magnitude and
+    the case's), by the triangle inequality; a station carries its share of the unbalances'
+    force and moment at the worst of their phases. Model A: the AB-plane unbalance. Model B
+    with its centre held: the couple over the station's height; free: the static unbalance and
+    the couple over the stations' least spacing (the static one's arm the largest height).
+    ``estimated``: the smoothed unbalance states (N, n_u), in kg m (kg m² for the couple)."""
+    r = cfg.machine.rotor
+    hs = np.array([st.height_m for st in stations(cfg)])
+    mag = lambda a: np.hypot(a[:, 0], a[:, 1])  # noqa: E731
+    if cfg.model == "rigid_3dof":
+        return np.repeat((mag(estimated) + r.unbalance_kg_m)[:, None], hs.size, axis=1)
+    uc = mag(estimated[:, -2:]) + cfg.machine.couple_unbalance
+    if r.center_of_mass_fixed:
+        return uc[:, None] / np.abs(hs)[None, :]
+    es = mag(estimated[:, :2]) + r.static_unbalance_kg_m
+    if hs.size == 1:
+        return (es + uc / abs(hs[0]))[:, None]
+    arm = float(np.max(np.abs(hs)))
+    gaps = [min(abs(h - g) for j, g in enumerate(hs) if j != k) for k, h in enumerate(hs)]
+    return np.stack([(uc + es * arm) / g for g in gaps], axis=1)
+
+
+def _support_force(mass: float, accel: tuple[np.ndarray, np.ndarray], f: np.ndarray,
+                   P: np.ndarray, rel: float) -> tuple[np.ndarray, np.ndarray]:
+    """The force a station's support carries, |m_h a_h + F|, and its 1 σ: the housing's own
+    equation (model.md §12), m_h a_h = −F + F_s, with F the contact force on the journal
+    (reconstructed, covariance P) and a_h the housing accelerometers'. Their noise is taken
+    from the accelerations' first differences (σ = MAD/0.6745/√2) and enters as m_h σ_a; the
+    calibration's relative error ``rel`` on the contact force's part."""
+    ax, ay = accel
+    sx, sy = mass * ax + f[:, 0], mass * ay + f[:, 1]
+    mag = np.hypot(sx, sy)
+    ux, uy = sx / np.maximum(mag, 1e-300), sy / np.maximum(mag, 1e-300)
+    var = ux * ux * P[:, 0, 0] + uy * uy * P[:, 1, 1] + 2 * ux * uy * P[:, 0, 1]
+    d = np.concatenate([np.diff(ax), np.diff(ay)])
+    sigma_a = float(np.median(np.abs(d - np.median(d))) / 0.6745 / math.sqrt(2.0))
+    contact = np.abs(ux * f[:, 0] + uy * f[:, 1])
+    sd = np.sqrt(np.maximum(var, 0.0) + (mass * sigma_a) ** 2 + (rel * contact) ** 2)
+    return mag, sd
 
 
 def peak_errors(reconstruction: Reconstruction, result) -> dict[str, np.ndarray]:
@@ -401,7 +531,8 @@ def peak_errors(reconstruction: Reconstruction, result) -> dict[str, np.ndarray]
 
 
 def calibrate_q(cfg: Config, rate_hz: float, noise_m: float, planes: list[str],
-                heights: dict[str, float]) -> tuple[float, dict[str, Any]]:
+                heights: dict[str, float], unbalance_phase_known: bool = False
+                ) -> tuple[float, dict[str, Any]]:
     """The force-rate intensity q for a record at ``rate_hz`` with ``noise_m``, chosen on the
     machine's own case: its drop simulated over 0.3 s, recorded at that rate and noise at the
     record's planes, reconstructed with every q of ``Q_GRID``; the q of the smallest RMS
@@ -421,7 +552,7 @@ def calibrate_q(cfg: Config, rate_hz: float, noise_m: float, planes: list[str],
                  noise_m, {"plane_heights": heights})
     best, table = None, {}
     for q in Q_GRID:
-        rec = reconstruct_forces(syn, sim_cfg, q=q)
+        rec = reconstruct_forces(syn, sim_cfg, q=q, unbalance_phase_known=unbalance_phase_known)
         errs = np.concatenate(list(peak_errors(rec, sim).values()))
         if errs.size == 0:
             continue
@@ -452,11 +583,13 @@ def _planes_at(syn: Record, station_heights: dict[str, float], heights: dict[str
     return {p: (w @ xs, w @ ys) for p, w in zip(planes, W, strict=True)}
 
 
-def _impacts(t: np.ndarray, f: np.ndarray, s: np.ndarray, window: np.ndarray
-             ) -> list[dict[str, float]]:
-    """The stretches of a window with F_n above 3 σ: each one's peak, its time and σ there."""
+def _impacts(t: np.ndarray, f: np.ndarray, s: np.ndarray, window: np.ndarray,
+             s_detect: np.ndarray) -> list[dict[str, float]]:
+    """The stretches of a window with F_n above 3 ``s_detect`` (the filter's own band: the
+    unknown unbalance phase's bound, slow as the spin, hides no impact): each one's peak, its
+    time and σ there (the whole band's)."""
     out = []
-    above = window & (f > 3.0 * np.maximum(s, 1e-300))
+    above = window & (f > 3.0 * np.maximum(s_detect, 1e-300))
     edges = np.flatnonzero(np.diff(np.r_[0, above.astype(np.int8), 0]))
     for a, b in zip(edges[::2], edges[1::2], strict=True):
         i = a + int(np.argmax(f[a:b]))

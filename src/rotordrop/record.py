@@ -347,11 +347,15 @@ def write_record(record: Record, path: str | Path) -> Path:
 
 
 def synth_record(result, rate_hz: float, noise_m: float = 0.0, seed: int = 0,
-                 quantum_m: float = 0.0, spin_noise_rad_s: float = 0.0) -> Record:
+                 quantum_m: float = 0.0, spin_noise_rad_s: float = 0.0,
+                 accel_noise_m_s2: float = 0.0) -> Record:
     """A synthetic record of a rotordrop run: its journal x, y at every station and its spin
     speed, resampled at ``rate_hz`` (linear interpolation of the run's samples, which must be
     at least as dense), with white Gaussian sensor noise (``noise_m``, ``spin_noise_rad_s``,
-    seeded) and the displacement sensors' quantisation step ``quantum_m``."""
+    seeded) and the displacement sensors' quantisation step ``quantum_m``; the axial position
+    and the inner rings' speeds where the run has them, and the housing accelerometers of the
+    stations on a support (the housing velocity's slope at the run's samples, with
+    ``accel_noise_m_s2``)."""
     ds = result.dataset
     t_run = ds["time"].values.astype(float)
     run_rate = (t_run.size - 1) / (t_run[-1] - t_run[0])
@@ -379,5 +383,16 @@ def synth_record(result, rate_hz: float, noise_m: float = 0.0, seed: int = 0,
         for k, st in enumerate(names):
             r = np.interp(t, t_run, ds["inner_ring_speed"].values[:, k])
             rings[st] = r + rng.normal(0.0, spin_noise_rad_s, t.size) if spin_noise_rad_s else r
+    housings = {}
+    if "support_vx" in ds:
+        for k, st in enumerate(names):
+            vx, vy = ds["support_vx"].values[:, k], ds["support_vy"].values[:, k]
+            if not (np.all(np.isfinite(vx)) and np.any(vx != 0.0)):
+                continue  # a rigidly mounted station's housing does not move
+            housings[st] = tuple(
+                np.interp(t, t_run, np.gradient(v, t_run))
+                + (rng.normal(0.0, accel_noise_m_s2, t.size) if accel_noise_m_s2 else 0.0)
+                for v in (vx, vy))
     return Record(t, w, planes, noise_m, {"source": "synthetic", "seed": seed,
-                                          "rate_hz": rate_hz, "quantum_m": quantum_m}, z, rings)
+                                          "rate_hz": rate_hz, "quantum_m": quantum_m}, z, rings,
+                  housings)

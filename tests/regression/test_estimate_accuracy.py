@@ -122,9 +122,13 @@ def test_the_example_record_gives_its_example_estimate():
     want = json.loads((ex / "record_sun2021_ctf0.2.estimate.json").read_text())
     # The record's own numbers are arithmetic on the record: to round-off.
     for part, key in (("friction_torque_coefficient", "raw_estimate"),
-                      ("friction_torque_coefficient", "deceleration_rad_s2"),
-                      ("health_margin", "backward_threshold")):
+                      ("friction_torque_coefficient", "deceleration_rad_s2")):
         assert got[part][key] == pytest.approx(want[part][key], rel=1e-12), (part, key)
+    # The backward onset is a grid point placed by chaotic drops (the first of 8 touchdowns
+    # to whirl backward): within a grid step of the stored one.
+    thr, stored = got["health_margin"]["backward_threshold"], want["health_margin"][
+        "backward_threshold"]
+    assert stored / 1.08 * (1 - 1e-9) <= thr <= stored * 1.08 * (1 + 1e-9)
     # The bias comes from simulated drops, whose last bits move with the platform's libraries
     # and which amplify them (a drop is chaotic): measured 1e-4 of the bias, 4e-6 of the
     # estimate, between two installs a week apart, against an interval of ±5e-3.

@@ -74,3 +74,46 @@ def test_the_backward_example_record_gives_its_example_estimate(machine):
         assert w[key] / 1.5 * (1 - 1e-9) <= e[key] <= w[key] * 1.5 * (1 + 1e-9), key
     assert e["low"] <= 1.0 <= e["high"]
     assert e["low"] >= got["health_margin"]["backward_threshold"]
+
+
+def test_the_backward_onset_is_the_first_c_tf_any_touchdown_whirls_backward(machine):
+    """The health margin's threshold: the smallest grid c_Tf at which one of 8 touchdowns
+    (the case's own and 7 perturbed) whirls backward, none of them at the grid point below;
+    never above the case's own start's alone (more touchdowns only find the band of mixed
+    outcomes sooner)."""
+    from rotordrop.estimate import THRESHOLD_STEP, backward_onset
+    from rotordrop.estimate_sbi import perturbed_touchdowns
+
+    onset = backward_onset(machine)
+    alone = backward_onset(machine, n_drops=1)
+    assert onset.threshold <= alone.threshold and alone.backward_share == 1.0
+    assert 0.0 < onset.backward_share <= 1.0 and not onset.open_below
+    assert onset.last_all_forward == pytest.approx(onset.threshold / THRESHOLD_STEP)
+    base = machine.with_overrides({"stop.t_end_s": machine.stop.whirl_check_time_s,
+                                   "stop.stop_on_backward_whirl": False})
+    below = [rd.simulate(base.with_overrides({**o, CTF: onset.last_all_forward})).summary[
+        "whirl_direction"] for o in [{}, *perturbed_touchdowns(machine, 7)]]
+    assert "backward" not in below
+
+
+def test_a_machine_backward_at_the_grids_start_says_its_onset_is_unplaced():
+    """sun2021_b's lower station rubs backward from its own start at c_Tf = 0.01: the onset
+    lies there or below, and says so."""
+    from rotordrop.estimate import backward_onset
+
+    onset = backward_onset(rd.load_preset("sun2021_b"), n_drops=1)
+    assert onset.threshold == pytest.approx(0.01) and onset.open_below
+    assert onset.as_dict()["threshold_open_below"]
+
+
+def test_a_backward_records_interval_starts_no_lower_than_the_onset():
+    """The pair of grid points that spans a backward record's statistics may straddle the
+    onset: below it no touchdown whirls backward, so the interval is raised to it, and its
+    estimate to the likeliest grid point left."""
+    from rotordrop.estimate import _raise_low
+
+    e = {"grid": [0.2, 0.3, 0.45, 0.675], "synthetic_log_likelihood": [0.0, -1.0, -3.0, -2.0],
+         "estimate": 0.2, "low": 0.2, "high": 0.675, "open_below": True, "method": "simulation"}
+    _raise_low(e, 0.37)
+    assert e["low"] == 0.37 and e["low_before_onset"] == 0.2 and not e["open_below"]
+    assert e["estimate"] == 0.675 and "onset" in e["method"]

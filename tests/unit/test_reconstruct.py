@@ -154,3 +154,65 @@ def test_the_estimate_report_has_the_estimate_the_fit_and_the_forces(tmp_path):
     r = CliRunner().invoke(app, ["estimate", "examples/record_sun2021_ctf0.2.parquet", "--case",
                                  "examples/record_machine.toml", "--report", str(tmp_path / "e.txt")])
     assert r.exit_code == 2 and "written as .html" in r.output
+
+
+@pytest.fixture(scope="module")
+def drop_supported():
+    """examples/support_study.toml's machine (its AB on a 5 kg housing at 10 MN/m, 3 kN s/m)
+    at c_Tf = 0.2: the housing moves by more than the clearance (0.67 mm)."""
+    from rotordrop.casefile import read_case_file, split_study_sections
+    from rotordrop.cases import build_config
+
+    data, _ = split_study_sections(read_case_file("examples/support_study.toml"))
+    cfg = build_config(data).with_overrides({
+        "machine.stations.upper.bearing.friction_torque_coefficient": 0.2,
+        "stop.t_end_s": 0.15, "stop.stop_on_backward_whirl": False})
+    return cfg, rd.simulate(cfg.with_overrides({"output.rate_hz": 100_000.0}))
+
+
+def test_a_supported_station_gives_its_contact_and_its_supports_force(drop_supported):
+    """A station on a support: its contact force from the rotor's motion (the normal the
+    force's own direction, the window the whole record), and the force its support carries,
+    |m_h a_h + F|, from the housing accelerometers (the housing's own equation). On a clean
+    record with the case's unbalance phase both follow the simulation's to 5 % RMS; with 2 µm
+    of noise their band (2 σ) covers the simulation's at 19 in 20 samples."""
+    cfg, truth = drop_supported
+    ds = truth.dataset
+    t_run = ds.time.values
+    rec = synth_record(truth, 20_000.0, 1e-8, seed=1, accel_noise_m_s2=0.5)
+    assert set(rec.housing_acceleration_m_s2) == {"upper"}
+    out = reconstruct_forces(rec, cfg, q=10 ** 0.5, unbalance_phase_known=True)
+    assert out.meta["whole_record_windows"] == ["upper"]
+    sim_n = np.interp(out.time_s, t_run, ds.normal_force.isel(station=0).values)
+    sim_s = np.interp(out.time_s, t_run, ds.support_force.isel(station=0).values)
+    rms = lambda a: float(np.sqrt(np.mean(a * a)))  # noqa: E731
+    assert rms(out.normal_force_N["upper"] - sim_n) < 0.05 * rms(sim_n)
+    assert rms(out.support_force_N["upper"] - sim_s) < 0.05 * rms(sim_s)
+    assert "support_force_upper_N" in out.frame()
+    peak = out.summary()["support_force_max_N"]["upper"]
+    assert peak["peak_N"] == pytest.approx(sim_s.max(), rel=0.1)
+    noisy = synth_record(truth, 20_000.0, 2e-6, seed=2, accel_noise_m_s2=0.5)
+    out = reconstruct_forces(noisy, cfg, q=10 ** 0.5, unbalance_phase_known=True)
+    inside = np.abs(out.support_force_N["upper"] - sim_s) <= 2.0 * out.support_force_sd_N["upper"]
+    assert inside.mean() >= 0.95
+
+
+def test_a_synchronous_whirl_needs_the_unbalance_phase():
+    """In a forward whirl at about the spin speed the contact force and the unbalance turn
+    together: with the phase unknown the smoother trades one for the other (about a third of
+    the force, RMS, on a clean record of sun2021 once it rolls), with the case's phase it
+    does not."""
+    cfg = rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.6,
+                                                    "initial_state.spin_angle_rad": 1.0})
+    truth = rd.simulate(cfg.with_overrides({"output.rate_hz": 100_000.0}))
+    ds = truth.dataset
+    rec = synth_record(truth, 10_000.0)
+    rec = Record(rec.time_s, rec.spin_speed_rad_s, rec.planes, 1e-8, rec.meta)
+    sim = np.interp(rec.time_s, ds.time.values, ds.normal_force.isel(station=0).values)
+    late = rec.time_s > 0.3
+    err = {}
+    for known in (False, True):
+        out = reconstruct_forces(rec, cfg, q=10 ** 1.5, unbalance_phase_known=known)
+        d = out.normal_force_N["upper"][late] - sim[late]
+        err[known] = float(np.sqrt(np.mean(d * d)) / np.sqrt(np.mean(sim[late] ** 2)))
+    assert err[False] > 0.2 and err[True] < 0.15 and err[True] < 0.5 * err[False], err

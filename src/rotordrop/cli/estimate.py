@@ -160,11 +160,18 @@ def estimate_command(
                 typer.echo(f"the record whirls backward; the machine's case from c_Tf = "
                            f"{m['backward_threshold']:.4g}, above the estimate (the band of "
                            "mixed outcomes, docs/model.md §7.4)")
+        elif m["margin_low"] < 0.0 and not m.get("threshold_inside_interval"):
+            typer.echo(f"warning: this drop whirled forward, but the machine's drops whirl "
+                       f"backward from c_Tf = {m['backward_threshold']:.4g} "
+                       f"({m['backward_share_at_threshold']:.0%} of "
+                       f"{m['threshold_drops']} touchdowns there), below the estimate: its "
+                       "c_Tf lies in the band of mixed outcomes (docs/model.md §7.4)", err=True)
         elif m.get("threshold_inside_interval"):
             typer.echo(f"warning: backward whirl from c_Tf = {m['backward_threshold']:.4g}, "
                        "inside the estimate's interval: no margin can be given", err=True)
         else:
-            typer.echo(f"backward whirl from c_Tf = {m['backward_threshold']:.4g}: margin "
+            typer.echo(f"backward whirl from c_Tf = {m['backward_threshold']:.4g} (its onset over "
+                       f"{m['threshold_drops']} touchdowns): margin "
                        f"{m['margin']:.4g} ({m['threshold_over_estimate']:.3g} × the estimate)")
     if output is not None:
         from ..runfile import atomic_write
@@ -224,6 +231,10 @@ def forces_command(
                                               "forces with their band")] = None,
     run: Annotated[Path | None, typer.Option("--run", help="a simulation's run file to overlay "
                                              "(e.g. the machine at the estimated c_Tf)")] = None,
+    unbalance_phase_known: Annotated[bool, typer.Option(
+        "--unbalance-phase-known", help="the case's unbalance phases hold against the "
+        "tachometer's angle (a keyphasor, a balancing record): needed to tell a synchronous "
+        "whirl's contact force from the unbalance")] = False,
 ) -> None:
     """Reconstruct each auxiliary bearing's contact normal force from a recorded touchdown's
     motion (F = M ẍ − the known forces, a Kalman smoother on the rotor's equations, calibrated
@@ -245,7 +256,7 @@ def forces_command(
     overlay = None
     try:
         rec = read_record(record, spec)
-        out = reconstruct_forces(rec, cfg)
+        out = reconstruct_forces(rec, cfg, unbalance_phase_known=unbalance_phase_known)
         if run is not None:
             from ..runfile import load_result
 
@@ -268,6 +279,13 @@ def forces_command(
                        f"± {top['peak_sd_N']:.2g} N at {top['peak_time_s']:.4g} s")
         else:
             typer.echo(f"{st}: no impact above 3 σ")
+    for st, top in out.summary().get("support_force_max_N", {}).items():
+        typer.echo(f"{st}: its support carries at most {top['peak_N']:.4g} N "
+                   f"± {top['peak_sd_N']:.2g} N at {top['peak_time_s']:.4g} s (the housing "
+                   "accelerometers and the contact force)")
+    if supported := out.meta.get("whole_record_windows"):
+        typer.echo(f"{', '.join(supported)}: on a support, its force is sought over the whole "
+                   "record (where its bearing can touch is not known from the sensors)")
     typer.echo(f"wrote {output}")
     if summary is not None:
         text = json.dumps(_json_ready(out.summary()), indent=2, allow_nan=False)
