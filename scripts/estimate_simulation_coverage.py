@@ -55,18 +55,10 @@ def main() -> int:
         print(f"{ctf:<8.4g} {'backward' if back else 'forward ':9} {e['low']:.4g} … "
               f"{e['high']:.4g}{'+' if e['open_above'] else ' '}   {'yes' if ok else 'NO ':6}  "
               f"{('yes' if e['low'] >= threshold else 'NO') if back else '-'}"
-              f"{'' if e['matched'] else '   (no drop matched: its regime span)'}"
-              f"{_raised(e)}")
+              f"{'' if e['matched'] else '   (no drop matched: its regime span)'}")
     print(f"\ncovered {covered} of {N_RECORDS}; backward records {n_back}, their intervals "
           f"above the threshold {above} of {n_back}; median high/low {np.median(widths):.3g}")
     return 0
-
-
-def _raised(e: dict) -> str:
-    """A note where the interval's lower end was raised to the backward onset."""
-    if "low_before_onset" not in e:
-        return ""
-    return f"   (from {e['low_before_onset']:.4g}, raised to the onset)"
 
 
 if __name__ == "__main__":

@@ -257,35 +257,14 @@ def _simulation_route(record: Record, cfg: Config, margin: bool, why_not_direct:
         # at the grid's base, so that it finds the first backward c_Tf whatever the interval.
         onset = backward_onset(cfg)
         threshold = onset.threshold
-        if backward and e["low"] < threshold <= e["high"]:
-            # Below the onset no touchdown whirls backward, so no c_Tf there gives this
-            # record: the interval starts at it (the pair of grid points that spans the
-            # record's statistics may straddle the onset), and so does the estimate.
-            _raise_low(e, threshold)
         m = {**onset.as_dict(), "margin": threshold - e["estimate"],
              "threshold_over_estimate": threshold / e["estimate"],
              "record_whirls_backward": bool(backward),
-             # a backward record's interval may start at the onset: that is not inside it
-             "threshold_inside_interval": bool(
-                 (e["low"] < threshold if backward else e["low"] <= threshold)
-                 and threshold <= e["high"])}
+             "threshold_inside_interval": bool(e["low"] <= threshold <= e["high"])}
         if not e["open_above"]:  # an open interval's upper end is the grid's, no bound
             m["margin_low"] = threshold - e["high"]
         out["health_margin"] = m
     return out
-
-
-def _raise_low(e: dict[str, Any], low: float) -> None:
-    """The simulation route's interval ``e`` raised to start at ``low`` (inside it), its
-    estimate the grid point of the largest likelihood left in it, or ``low`` where none is."""
-    grid, ll = np.asarray(e["grid"]), np.asarray(e["synthetic_log_likelihood"])
-    inside = np.flatnonzero((grid >= low * (1 - 1e-12)) & (grid <= e["high"] * (1 + 1e-12)))
-    e["low_before_onset"] = e["low"]
-    e["low"] = float(low)
-    e["open_below"] = False
-    if e["estimate"] < low:
-        e["estimate"] = float(grid[inside[np.argmax(ll[inside])]]) if inside.size else float(low)
-    e["method"] += ", its lower end raised to the backward onset"
 
 
 # The c_Tf grid a threshold search walks (relative steps): fine enough to place the onset
@@ -325,16 +304,19 @@ class Onset:
 def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
                    n_drops: int = THRESHOLD_DROPS, seed: int = 0) -> Onset:
     """The c_Tf at which the machine's case starts to whirl backward, by the paper's rule at
-    its check time (the runs stop there): the smallest point of the grid ``THRESHOLD_BASE`` ×
+    its check time (the runs stop there): the first point of the grid ``THRESHOLD_BASE`` ×
     ``THRESHOLD_STEP``^k at or above ``start`` at which any of ``n_drops`` touchdowns (the
     case's own start and ``n_drops`` − 1 perturbed as the simulation route's are,
-    ``estimate_sbi.perturbed_touchdowns``) whirls backward.
+    ``estimate_sbi.perturbed_touchdowns``) whirls backward, found by walking the grid in
+    strides of ``THRESHOLD_STRIDE`` points and then back over the last stride point by point
+    (a backward point inside an earlier stride, flanked by forward ones, is not seen).
 
     Between forward and backward lies a band of mixed outcomes (model.md §7.4), where a drop's
     outcome turns on its touchdown state: a machine whose c_Tf lies in it may whirl forward in
     one drop and backward in the next. The onset is the band's lower end, the margin's
     conservative end, as resolved by the drops: a point where fewer than one drop in
-    ``n_drops`` whirls backward may pass for forward."""
+    ``n_drops`` whirls backward may pass for forward, and a record may whirl backward below
+    it (docs/estimate.md measures how often)."""
     from .api import simulate
     from .estimate_sbi import perturbed_touchdowns
 
@@ -346,17 +328,19 @@ def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
                                "stop.stop_on_backward_whirl": False})
     starts = [{}, *perturbed_touchdowns(cfg, n_drops - 1, seed)] if n_drops > 1 else [{}]
 
+    seen: dict[int, list[bool]] = {}  # per grid point, the touchdowns run so far: backward?
+
     def backward(k: int, every: bool = False) -> int:
         """How many touchdowns at grid point k whirl backward (stopping at the first unless
-        ``every``)."""
+        ``every``; those already run are not run again)."""
         ctf = THRESHOLD_BASE * THRESHOLD_STEP ** k
-        n = 0
-        for over in starts:
-            res = simulate(base.with_overrides({**over, **{key: ctf for key in keys}}))
-            n += res.summary.get("whirl_direction") == "backward"
-            if n and not every:
+        got = seen.setdefault(k, [])
+        for over in starts[len(got):]:
+            if any(got) and not every:
                 break
-        return n
+            res = simulate(base.with_overrides({**over, **{key: ctf for key in keys}}))
+            got.append(res.summary.get("whirl_direction") == "backward")
+        return sum(got)
 
     # A grid anchored at THRESHOLD_BASE, not at ``start``: the answer for a machine is the same
     # whatever the estimate it starts from.
@@ -369,7 +353,9 @@ def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
         k = next((j for j in range(k0 if prev is None else prev + 1, k_max + 1) if backward(j)),
                  None)
         if k is None:
-            return Onset(math.inf, 0.0, THRESHOLD_BASE * THRESHOLD_STEP ** k_max, n_drops)
+            walked = prev is not None or k0 <= k_max
+            return Onset(math.inf, 0.0, THRESHOLD_BASE * THRESHOLD_STEP ** k_max if walked
+                         else math.nan, n_drops)
     elif prev is not None:  # back over the last stride, one grid step at a time
         k = next((j for j in range(prev + 1, k) if backward(j)), k)
     last = THRESHOLD_BASE * THRESHOLD_STEP ** (k - 1) if k > k0 else math.nan

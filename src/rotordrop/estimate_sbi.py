@@ -151,13 +151,22 @@ def simulation_estimate(record: Record, cfg: Config, *, grid=GRID, n_drops: int 
 
 def perturbed_touchdowns(cfg: Config, n_drops: int, seed: int = 0) -> list[dict[str, Any]]:
     """``n_drops`` touchdowns around the case's own start, as overrides of it: the offset at the
-    drop perturbed by 20 µm (normal, each axis) and the unbalances' phases (a rigid rotor's;
-    a free rotor's static and couple ones) drawn uniformly, as a drop's are unknown."""
+    drop perturbed by 20 µm (normal, each axis; a rotor with its centre held tilts by that at
+    its first station) and the unbalances' phases (a rigid rotor's; a free rotor's static and
+    couple ones) drawn uniformly, as a drop's are unknown."""
     from .sweep.spec import SweepSpec, expand
 
     s0 = cfg.initial_state
-    perturb = {"initial_state.x_m": f"normal:{s0.x_m}:{OFFSET_SPREAD_M}",
-               "initial_state.y_m": f"normal:{s0.y_m}:{OFFSET_SPREAD_M}"}
+    rotor = cfg.machine.rotor
+    if cfg.model == "rigid_5dof" and rotor.center_of_mass_fixed:
+        # its centre is held: the offset at the first station is a tilt about it
+        # (x = h ψ_y, y = −h ψ_x)
+        h = abs(stations(cfg)[0].height_m)
+        perturb = {"initial_state.tilt_y_rad": f"normal:{s0.tilt_y_rad}:{OFFSET_SPREAD_M / h}",
+                   "initial_state.tilt_x_rad": f"normal:{s0.tilt_x_rad}:{OFFSET_SPREAD_M / h}"}
+    else:
+        perturb = {"initial_state.x_m": f"normal:{s0.x_m}:{OFFSET_SPREAD_M}",
+                   "initial_state.y_m": f"normal:{s0.y_m}:{OFFSET_SPREAD_M}"}
     phases = {"rigid_3dof": ("machine.rotor.unbalance_phase_rad",),
               "rigid_5dof": ("machine.rotor.static_unbalance_phase_rad",
                              "machine.rotor.couple_unbalance_phase_rad")}.get(cfg.model, ())

@@ -426,7 +426,7 @@ def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None,
         else:
             # The housing moves (by more than the clearance on a soft mount), so the journal's
             # place against the frame does not give the contact's normal: the force's own
-            # direction does, |F| = F_n √(1 + (friction/F_n)²), high by at most 1 − √(1 + μ²)
+            # direction does, |F| = F_n √(1 + (friction/F_n)²), high by at most √(1 + μ²) − 1
             # (0.5 % at μ = 0.1).
             pos = -zs[:, i : i + 2]
         rr = np.hypot(pos[:, 0], pos[:, 1])
@@ -437,7 +437,10 @@ def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None,
         s = np.sqrt(np.maximum(var, 0.0))
         if calib:  # the calibration's own peak error, in quadrature
             s = np.hypot(s, calib["peak_error_rms"] * np.maximum(f, 0.0))
-        s_detect = s  # an impact stands out of the filter's own band
+        # An impact stands out of the filter's own band: 3 σ of a signed normal force, 5 σ of a
+        # magnitude (a supported station's |F|, whose Rayleigh tail at 3 σ would be noise at
+        # 1 % of the samples; at 5 σ it is 4·10⁻⁶).
+        s_detect = s if st.support is None else s * (5.0 / 3.0)
         if not unbalance_phase_known:
             # A whirl synchronous with the spin trades contact force for unbalance, and the
             # random-walk model's covariance does not see it: a bound on that trade
@@ -448,6 +451,7 @@ def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None,
         if st.support is not None and st.name in record.housing_acceleration_m_s2:
             fs[st.name], fs_sd[st.name] = _support_force(
                 st.support.mass_kg, record.housing_acceleration_m_s2[st.name],
+                cfg.machine.gravity_vector_m_s2,
                 zs[:, i : i + 2], Ps[:, j : j + 2, j : j + 2],
                 calib.get("peak_error_rms", 0.0))
             if not unbalance_phase_known:
@@ -484,15 +488,18 @@ def unbalance_bound(cfg: Config, estimated: np.ndarray) -> np.ndarray:
     return np.stack([(uc + es * arm) / g for g in gaps], axis=1)
 
 
-def _support_force(mass: float, accel: tuple[np.ndarray, np.ndarray], f: np.ndarray,
-                   P: np.ndarray, rel: float) -> tuple[np.ndarray, np.ndarray]:
-    """The force a station's support carries, |m_h a_h + F|, and its 1 σ: the housing's own
-    equation (model.md §12), m_h a_h = −F + F_s, with F the contact force on the journal
-    (reconstructed, covariance P) and a_h the housing accelerometers'. Their noise is taken
-    from the accelerations' first differences (σ = MAD/0.6745/√2) and enters as m_h σ_a; the
-    calibration's relative error ``rel`` on the contact force's part."""
+def _support_force(mass: float, accel: tuple[np.ndarray, np.ndarray], gravity: np.ndarray,
+                   f: np.ndarray, P: np.ndarray, rel: float) -> tuple[np.ndarray, np.ndarray]:
+    """The force a station's support carries, |m_h (a_h − g⊥) + F|, and its 1 σ: the housing's
+    own equation (model.md §2.1, Eq. 2.3s), m_h a_h = F_s − F + m_h g⊥, with F the contact
+    force on the journal (reconstructed, covariance P), a_h the housing's acceleration (the
+    record's accelerometers: its motion's, as a synthetic record's; a DC accelerometer reads
+    a_h − g) and g⊥ gravity's lateral part. Their noise is taken from the accelerations' first
+    differences (σ = MAD/0.6745/√2) and enters as m_h σ_a; the calibration's relative error
+    ``rel`` on the contact force's part."""
     ax, ay = accel
-    sx, sy = mass * ax + f[:, 0], mass * ay + f[:, 1]
+    sx = mass * (ax - gravity[0]) + f[:, 0]
+    sy = mass * (ay - gravity[1]) + f[:, 1]
     mag = np.hypot(sx, sy)
     ux, uy = sx / np.maximum(mag, 1e-300), sy / np.maximum(mag, 1e-300)
     var = ux * ux * P[:, 0, 0] + uy * uy * P[:, 1, 1] + 2 * ux * uy * P[:, 0, 1]

@@ -77,23 +77,30 @@ def test_the_backward_example_record_gives_its_example_estimate(machine):
 
 
 def test_the_backward_onset_is_the_first_c_tf_any_touchdown_whirls_backward(machine):
-    """The health margin's threshold: the smallest grid c_Tf at which one of 8 touchdowns
-    (the case's own and 7 perturbed) whirls backward, none of them at the grid point below;
-    never above the case's own start's alone (more touchdowns only find the band of mixed
-    outcomes sooner)."""
-    from rotordrop.estimate import THRESHOLD_STEP, backward_onset
+    """The health margin's threshold: the first grid c_Tf at which one of 8 touchdowns (the
+    case's own and 7 perturbed) whirls backward. The stride walk's answer checked against
+    every grid point from 0.1 up, each with all 8 touchdowns: none below it whirls backward,
+    and at it the share the onset says."""
+    import math
+
+    from rotordrop.estimate import THRESHOLD_BASE, THRESHOLD_STEP, backward_onset
     from rotordrop.estimate_sbi import perturbed_touchdowns
 
     onset = backward_onset(machine)
-    alone = backward_onset(machine, n_drops=1)
-    assert onset.threshold <= alone.threshold and alone.backward_share == 1.0
-    assert 0.0 < onset.backward_share <= 1.0 and not onset.open_below
-    assert onset.last_all_forward == pytest.approx(onset.threshold / THRESHOLD_STEP)
+    assert math.isfinite(onset.threshold) and not onset.open_below
     base = machine.with_overrides({"stop.t_end_s": machine.stop.whirl_check_time_s,
                                    "stop.stop_on_backward_whirl": False})
-    below = [rd.simulate(base.with_overrides({**o, CTF: onset.last_all_forward})).summary[
-        "whirl_direction"] for o in [{}, *perturbed_touchdowns(machine, 7)]]
-    assert "backward" not in below
+    starts = [{}, *perturbed_touchdowns(machine, 7)]
+
+    def share(ctf: float) -> float:
+        return sum(rd.simulate(base.with_overrides({**o, CTF: ctf})).summary[
+            "whirl_direction"] == "backward" for o in starts) / len(starts)
+
+    k_onset = round(math.log(onset.threshold / THRESHOLD_BASE) / math.log(THRESHOLD_STEP))
+    k_from = math.ceil(math.log(0.1 / THRESHOLD_BASE) / math.log(THRESHOLD_STEP))
+    below = [share(THRESHOLD_BASE * THRESHOLD_STEP ** k) for k in range(k_from, k_onset)]
+    assert below and max(below) == 0.0, below
+    assert share(onset.threshold) == onset.backward_share > 0.0
 
 
 def test_a_machine_backward_at_the_grids_start_says_its_onset_is_unplaced():
@@ -106,14 +113,28 @@ def test_a_machine_backward_at_the_grids_start_says_its_onset_is_unplaced():
     assert onset.as_dict()["threshold_open_below"]
 
 
-def test_a_backward_records_interval_starts_no_lower_than_the_onset():
-    """The pair of grid points that spans a backward record's statistics may straddle the
-    onset: below it no touchdown whirls backward, so the interval is raised to it, and its
-    estimate to the likeliest grid point left."""
-    from rotordrop.estimate import _raise_low
+def test_a_forward_record_below_an_open_interval_gets_its_warning(monkeypatch, tmp_path):
+    """The CLI's lines for a forward record whose machine whirls backward below the estimate,
+    on an interval open above (no margin_low there): a warning, the estimate still written."""
+    import json
 
-    e = {"grid": [0.2, 0.3, 0.45, 0.675], "synthetic_log_likelihood": [0.0, -1.0, -3.0, -2.0],
-         "estimate": 0.2, "low": 0.2, "high": 0.675, "open_below": True, "method": "simulation"}
-    _raise_low(e, 0.37)
-    assert e["low"] == 0.37 and e["low_before_onset"] == 0.2 and not e["open_below"]
-    assert e["estimate"] == 0.675 and "onset" in e["method"]
+    from typer.testing import CliRunner
+
+    import rotordrop.estimate as est
+    from rotordrop.cli import app
+
+    fake = {"friction_torque_coefficient": {
+        "estimate": 0.5, "low": 0.45, "high": 8.8, "method": "simulation", "open_above": True,
+        "open_below": False, "matched": True},
+        "record": {"samples": 10, "rate_hz": 1e4, "duration_s": 0.1, "source": "x"},
+        "health_margin": {"backward_threshold": 0.01, "backward_share_at_threshold": 0.125,
+                          "threshold_drops": 8, "threshold_open_below": True, "margin": -0.49,
+                          "threshold_over_estimate": 0.02, "record_whirls_backward": False,
+                          "threshold_inside_interval": False}}
+    monkeypatch.setattr(est, "estimate", lambda *a, **k: fake)
+    out = tmp_path / "e.json"
+    r = CliRunner().invoke(app, ["estimate", "examples/record_sun2021_ctf0.2.parquet", "--case",
+                                 "examples/record_machine.toml", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert "this drop whirled forward" in r.output and "at or below c_Tf = 0.01" in r.output
+    assert json.loads(out.read_text())["health_margin"]["margin"] == -0.49

@@ -192,9 +192,24 @@ def test_a_supported_station_gives_its_contact_and_its_supports_force(drop_suppo
     peak = out.summary()["support_force_max_N"]["upper"]
     assert peak["peak_N"] == pytest.approx(sim_s.max(), rel=0.1)
     noisy = synth_record(truth, 20_000.0, 2e-6, seed=2, accel_noise_m_s2=0.5)
-    out = reconstruct_forces(noisy, cfg, q=10 ** 0.5, unbalance_phase_known=True)
-    inside = np.abs(out.support_force_N["upper"] - sim_s) <= 2.0 * out.support_force_sd_N["upper"]
-    assert inside.mean() >= 0.95
+    for known in (True, False):  # the filter calibrated on the case; the phase unknown bounded
+        out = reconstruct_forces(noisy, cfg, unbalance_phase_known=known)
+        inside = (np.abs(out.support_force_N["upper"] - sim_s)
+                  <= 2.0 * out.support_force_sd_N["upper"])
+        assert inside.mean() >= 0.95, (known, inside.mean())
+        # a magnitude's noise is no impact: at 2 µm few stretches pass 5 σ
+        assert len(out.impacts["upper"]) < 10, (known, len(out.impacts["upper"]))
+
+
+def test_the_support_force_carries_the_housings_weight():
+    """The housing's own equation (Eq. 2.3s) at rest, no contact, gravity across the axis:
+    the support carries m_h g⊥."""
+    from rotordrop.reconstruct import _support_force
+
+    z = np.zeros(50)
+    f, sd = _support_force(5.0, (z, z), np.array([0.0, -9.80665, 0.0]), np.zeros((50, 2)),
+                           np.zeros((50, 2, 2)), 0.0)
+    assert np.allclose(f, 5.0 * 9.80665, rtol=1e-12) and np.all(sd == 0.0)
 
 
 def test_a_synchronous_whirl_needs_the_unbalance_phase():
@@ -215,4 +230,8 @@ def test_a_synchronous_whirl_needs_the_unbalance_phase():
         out = reconstruct_forces(rec, cfg, q=10 ** 1.5, unbalance_phase_known=known)
         d = out.normal_force_N["upper"][late] - sim[late]
         err[known] = float(np.sqrt(np.mean(d * d)) / np.sqrt(np.mean(sim[late] ** 2)))
+        if not known:
+            # the band carries the trade's bound (unbalance_bound): it covers the force
+            inside = np.abs(d) <= 2.0 * out.normal_force_sd_N["upper"][late]
+            assert inside.mean() >= 0.95, inside.mean()
     assert err[False] > 0.2 and err[True] < 0.15 and err[True] < 0.5 * err[False], err

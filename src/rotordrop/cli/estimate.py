@@ -160,9 +160,10 @@ def estimate_command(
                 typer.echo(f"the record whirls backward; the machine's case from c_Tf = "
                            f"{m['backward_threshold']:.4g}, above the estimate (the band of "
                            "mixed outcomes, docs/model.md §7.4)")
-        elif m["margin_low"] < 0.0 and not m.get("threshold_inside_interval"):
+        elif m.get("margin_low", m["margin"]) < 0.0 and not m.get("threshold_inside_interval"):
+            at = "at or below" if m.get("threshold_open_below") else "from"
             typer.echo(f"warning: this drop whirled forward, but the machine's drops whirl "
-                       f"backward from c_Tf = {m['backward_threshold']:.4g} "
+                       f"backward {at} c_Tf = {m['backward_threshold']:.4g} "
                        f"({m['backward_share_at_threshold']:.0%} of "
                        f"{m['threshold_drops']} touchdowns there), below the estimate: its "
                        "c_Tf lies in the band of mixed outcomes (docs/model.md §7.4)", err=True)
@@ -233,8 +234,9 @@ def forces_command(
                                              "(e.g. the machine at the estimated c_Tf)")] = None,
     unbalance_phase_known: Annotated[bool, typer.Option(
         "--unbalance-phase-known", help="the case's unbalance phases hold against the "
-        "tachometer's angle (a keyphasor, a balancing record): needed to tell a synchronous "
-        "whirl's contact force from the unbalance")] = False,
+        "tachometer's angle, with the case's initial_state.spin_angle_rad the angle at the "
+        "record's first sample (a keyphasor, a balancing record): needed to tell a "
+        "synchronous whirl's contact force from the unbalance")] = False,
 ) -> None:
     """Reconstruct each auxiliary bearing's contact normal force from a recorded touchdown's
     motion (F = M ẍ − the known forces, a Kalman smoother on the rotor's equations, calibrated
