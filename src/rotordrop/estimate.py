@@ -317,11 +317,32 @@ def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
     conservative end, as resolved by the drops: a point where fewer than one drop in
     ``n_drops`` whirls backward may pass for forward, and a record may whirl backward below
     it (docs/estimate.md measures how often)."""
+    if n_drops < 1:
+        raise ValueError(f"n_drops = {n_drops}: at least 1 (the case's own start)")
+    # A machine's onset is its case's: kept for the process, so that estimates of several
+    # records of one machine search it once (keyed by the whole case, every setting).
+    key = (cfg.model_dump_json(), _grid_index(start), n_drops, seed)
+    if key not in _ONSETS:
+        if len(_ONSETS) >= 32:
+            _ONSETS.pop(next(iter(_ONSETS)))
+        _ONSETS[key] = _search_onset(cfg, start, n_drops, seed)
+    return _ONSETS[key]
+
+
+_ONSETS: dict[tuple, Onset] = {}
+
+
+def _grid_index(start: float) -> int:
+    """The first grid point's index at or above ``start`` (the grid anchored at
+    THRESHOLD_BASE, so that the answer for a machine is the same whatever it starts from)."""
+    return max(math.ceil(math.log(start / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) - 1e-9), 0)
+
+
+def _search_onset(cfg: Config, start: float, n_drops: int, seed: int) -> Onset:
+    """``backward_onset``'s walk over the grid."""
     from .api import simulate
     from .estimate_sbi import perturbed_touchdowns
 
-    if n_drops < 1:
-        raise ValueError(f"n_drops = {n_drops}: at least 1 (the case's own start)")
     keys = [f"machine.stations.{st.name}.bearing.friction_torque_coefficient"
             for st in stations(cfg)]
     base = cfg.with_overrides({"stop.t_end_s": cfg.stop.whirl_check_time_s,
@@ -342,9 +363,7 @@ def backward_onset(cfg: Config, start: float = THRESHOLD_BASE, *,
             got.append(res.summary.get("whirl_direction") == "backward")
         return sum(got)
 
-    # A grid anchored at THRESHOLD_BASE, not at ``start``: the answer for a machine is the same
-    # whatever the estimate it starts from.
-    k0 = max(math.ceil(math.log(start / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) - 1e-9), 0)
+    k0 = _grid_index(start)
     k_max = math.floor(math.log(THRESHOLD_MAX / THRESHOLD_BASE) / math.log(THRESHOLD_STEP) + 1e-9)
     k, prev = k0, None
     while k <= k_max and not backward(k):
