@@ -10,6 +10,7 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e ".[test,fe]"
+	$(PY) -m rotordrop warm-cache --model rigid_3dof
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -23,7 +23,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("analysis",),
     ("api",),
     ("sweep", "calibrate", "validation", "estimate", "estimate_sbi", "estimate_report",
-     "reconstruct"),
+     "reconstruct", "warm"),
     ("cli", "demo", "__init__", "__main__"),
 )
 # Imports that still run upwards, each with what removes it. Nothing may be added here.

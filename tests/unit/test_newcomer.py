@@ -238,7 +238,7 @@ def test_a_first_run_says_it_compiles(monkeypatch, capsys):
     driver = importlib.import_module("rotordrop.touchdown.driver")
     monkeypatch.setattr(driver, "compile_expected", lambda model="A": True)
     rd.simulate(rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.001}), progress=True)
-    assert "compiling the kernels (first run only" in capsys.readouterr().err
+    assert "compiling the rigid_3dof kernels (first run only" in capsys.readouterr().err
     monkeypatch.undo()
     assert driver.compile_expected() is False  # the kernels of this session are compiled
 

@@ -1,5 +1,5 @@
 """Command-line interface: ``rotordrop bearing | params | simulate | sweep | plot | report |
-calibrate | synth-record | estimate``."""
+calibrate | synth-record | estimate | forces | warm-cache``."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import sys
 
 from . import analysis as _analysis  # noqa: F401  (registers the commands)
 from . import bearing as _bearing  # noqa: F401
+from . import cache as _cache  # noqa: F401
 from . import calibrate as _calibrate  # noqa: F401
 from . import estimate as _estimate  # noqa: F401
 from . import params as _params  # noqa: F401

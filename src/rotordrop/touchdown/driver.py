@@ -306,8 +306,9 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
         from tqdm.auto import tqdm
 
         if compile_expected(cfg.model):
-            print("rotordrop: compiling the kernels (first run only, about 40 s; cached after)",
-                  file=sys.stderr, flush=True)
+            print(f"rotordrop: compiling the {cfg.model} kernels (first run only: about 40 s "
+                  "for rigid_3dof, minutes for the others; cached after; `rotordrop "
+                  "warm-cache` does it ahead)", file=sys.stderr, flush=True)
         bar = tqdm(total=t_end, unit="s", desc="touchdown", leave=False)
     t = 0.0
     termination = "completed"
