@@ -3,6 +3,8 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+WARM   := $(VENV)/.warm-rigid_3dof
+KERNEL_SOURCES := $(shell find src/rotordrop/bearing src/rotordrop/solver src/rotordrop/models -name '*.py')
 
 .PHONY: demo test validate lint bench clean-cache docs-figures
 
@@ -10,13 +12,18 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e ".[test,fe]"
-	$(PY) -m rotordrop warm-cache --model rigid_3dof
 	touch $(STAMP)
 
-demo: $(STAMP)
+# Model A's kernels compiled into numba's cache ahead of the first run (rotordrop warm-cache),
+# again whenever a compiled source changes (the cache is stamped with all of them).
+$(WARM): $(STAMP) $(KERNEL_SOURCES)
+	$(PY) -m rotordrop warm-cache --model rigid_3dof
+	touch $(WARM)
+
+demo: $(WARM)
 	$(PY) -m rotordrop.demo demo-output
 
-test: $(STAMP)
+test: $(WARM)
 	$(PY) -m ruff check src tests benchmarks scripts
 	$(PY) -m pytest
 
@@ -43,3 +50,4 @@ bench: $(STAMP)
 # kernels (a fresh clone has none).
 clean-cache:
 	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
+	rm -f $(WARM)

@@ -1,17 +1,22 @@
 """The compiled kernels built ahead of a first run (``rotordrop warm-cache``; ``make``'s install
-step runs it).
+step runs it for model A).
 
 Numba compiles the integrator once per model, on the first run that needs it, and keeps the
-machine code on disk (``cache=True``): a first run after an install would otherwise spend half a
-minute compiling before its first step. Warming runs a few milliseconds of each model's own
-preset, so that the cache holds every model's integrator before a user's first run; a first
-run then costs the cache's loading, about 2 s (benchmarks/first_run.py measures both).
+machine code on disk (``cache=True``): a first run after an install would otherwise spend
+half a minute (model A) to minutes (model B) compiling before its first step. Warming runs a
+few milliseconds of each model's own preset, so that the cache holds its integrator before a
+user's first run. That first run then loads the cache instead: 4.9 s for model A's 0.5 s drop
+with its run file, the import included, against 38 s with the cache empty
+(benchmarks/first_run.py).
+
+The models are warmed one at a time: on the 2-core development machine two compiles side by
+side took 2.6 times as long each (model B 389 s against 150 s alone), and numba's cache index
+has no lock against two processes saving at once.
 """
 
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 # Each model's integrator is compiled by a run of a preset that uses it.
 WARM_PRESETS: dict[str, str] = {"rigid_3dof": "sun2021", "rigid_5dof": "sun2021_b",
@@ -29,18 +34,11 @@ def _warm_one(model: str) -> float:
     return time.perf_counter() - t0
 
 
-def warm_cache(models: list[str] | None = None, jobs: int = 1) -> dict[str, float]:
-    """Build the compiled kernels of ``models`` (all that run from case files by default) into
-    numba's on-disk cache, ``jobs`` processes at a time: model name → seconds it took (a cache
-    already warm takes about as long as its loading). One at a time is the default: on the
-    2-core development machine two compiles side by side took 2.6 times as long each (model B
-    389 s against 150 s alone)."""
-    models = list(WARM_PRESETS) if models is None else models
+def warm_cache(models: list[str] | None = None) -> dict[str, float]:
+    """Build the compiled kernels of ``models`` (all that run from case files by default; each
+    once) into numba's on-disk cache: model name → seconds it took (a cache already warm
+    takes about as long as its loading)."""
+    models = list(WARM_PRESETS) if models is None else list(dict.fromkeys(models))
     if bad := [m for m in models if m not in WARM_PRESETS]:
         raise ValueError(f"models {', '.join(bad)}: allowed {', '.join(WARM_PRESETS)}")
-    if not models:
-        return {}
-    if jobs <= 1 or len(models) == 1:
-        return {m: _warm_one(m) for m in models}
-    with ProcessPoolExecutor(max_workers=min(jobs, len(models))) as pool:
-        return dict(zip(models, pool.map(_warm_one, models), strict=True))
+    return {m: _warm_one(m) for m in models}

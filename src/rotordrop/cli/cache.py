@@ -14,9 +14,6 @@ def warm_cache_command(
     model: Annotated[list[str] | None, typer.Option(
         "--model", help="a model to build (repeatable): rigid_3dof, rigid_5dof, flexible; "
         "default all")] = None,
-    jobs: Annotated[int, typer.Option("--jobs", min=1, help="processes at a time (on a "
-                                      "machine with two cores one is faster: each compile "
-                                      "wants the whole cache)")] = 1,
 ) -> None:
     """Compile each model's integrator into numba's on-disk cache now, so that a first run
     does not spend its first minutes compiling (make's install step runs this; after a pip
@@ -25,5 +22,5 @@ def warm_cache_command(
 
     if bad := [m for m in model or [] if m not in WARM_PRESETS]:
         fail(f"--model {', '.join(bad)}: allowed {', '.join(WARM_PRESETS)}")
-    for name, seconds in warm_cache(model or None, jobs).items():
+    for name, seconds in warm_cache(model or None).items():
         typer.echo(f"{name}: ready ({seconds:.1f} s)")
