@@ -11,22 +11,16 @@ Run:  taskset -c 0 .venv/bin/python benchmarks/first_run.py [--baseline OTHER/sr
 from __future__ import annotations
 
 import argparse
-import os
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
+
+from startup import time_command
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _time(args: list[str], src: str, cache: str) -> float:
-    env = {**os.environ, "PYTHONPATH": src, "NUMBA_CACHE_DIR": cache}
-    t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "rotordrop", *args], env=env, capture_output=True,
-                   check=True)
-    return time.perf_counter() - t0
+    return time_command(args, src, NUMBA_CACHE_DIR=cache)
 
 
 def main() -> None:

@@ -24,8 +24,10 @@ COMMANDS = (
 )
 
 
-def _time(cmd: list[str], src: str) -> float:
-    env = {**os.environ, "PYTHONPATH": src}
+def time_command(cmd: list[str], src: str, **env_extra: str) -> float:
+    """Wall seconds of ``python -m rotordrop CMD`` in a fresh process importing rotordrop from
+    ``src`` (with ``env_extra`` in its environment)."""
+    env = {**os.environ, "PYTHONPATH": src, **env_extra}
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "rotordrop", *cmd], env=env, capture_output=True,
                    check=True)
@@ -44,9 +46,9 @@ def main() -> None:
     for cmd in COMMANDS:
         cells = []
         for _, src in builds:
-            _time(cmd, src)  # warm the file cache
+            time_command(cmd, src)  # warm the file cache
             # Alternating would be fairer across builds; fresh processes keep them independent.
-            cells.append(statistics.median(_time(cmd, src) for _ in range(args.repeat)))
+            cells.append(statistics.median(time_command(cmd, src) for _ in range(args.repeat)))
         shown = " ".join(c if "/" not in c else Path(c).name for c in cmd)
         print(f"rotordrop {shown:<38}" + "".join(f"{c:>14.2f} s" for c in cells))
 
