@@ -214,9 +214,9 @@ def test_the_support_force_carries_the_housings_weight():
 
 def test_a_synchronous_whirl_needs_the_unbalance_phase():
     """In a forward whirl at about the spin speed the contact force and the unbalance turn
-    together: with the phase unknown the smoother trades one for the other (about a third of
-    the force, RMS, on a clean record of sun2021 once it rolls), with the case's phase it
-    does not."""
+    together: with the phase unknown the smoother trades one for the other (46 % of the
+    force, RMS, on a clean record of sun2021 once it rolls), with the case's phase it does
+    not (0.23 %)."""
     cfg = rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.6,
                                                     "initial_state.spin_angle_rad": 1.0})
     truth = rd.simulate(cfg.with_overrides({"output.rate_hz": 100_000.0}))
