@@ -171,7 +171,7 @@ def estimate(record: Record, cfg: Config, *, correct_bias: bool = True,
     method, …}. With ``correct_bias`` the route's own bias is measured on a simulation of the
     case at the first estimate, as long as the record (module docstring); with ``margin`` the
     health margin: the c_Tf at which the machine starts to whirl backward, and the estimate's
-    distance to it (:func:`backward_threshold`).
+    distance to it (:func:`backward_onset`).
 
     ``route``: "direct", "simulation" (``estimate_sbi``: summary statistics against simulated
     drops, for a record the direct route cannot read, a backward whirl above all) or "auto",
@@ -380,12 +380,6 @@ def _search_onset(cfg: Config, start: float, n_drops: int, seed: int) -> Onset:
     last = THRESHOLD_BASE * THRESHOLD_STEP ** (k - 1) if k > k0 else math.nan
     return Onset(float(THRESHOLD_BASE * THRESHOLD_STEP ** k), backward(k, every=True) / n_drops,
                  float(last), n_drops)
-
-
-def backward_threshold(cfg: Config, start: float = THRESHOLD_BASE, **kwargs: Any) -> float:
-    """``backward_onset(cfg, start, …).threshold``: the c_Tf at which the machine starts to
-    whirl backward."""
-    return backward_onset(cfg, start, **kwargs).threshold
 
 
 def _route_bias(record: Record, cfg: Config, ctf: float) -> float:

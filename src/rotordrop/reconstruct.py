@@ -226,8 +226,16 @@ def _noise(record: Record) -> float:
     motion's are far below the noise at a touchdown record's rates): σ = MAD/0.6745/√6."""
     if record.noise_m is not None and record.noise_m > 0.0:
         return float(record.noise_m)
-    d2 = np.concatenate([np.diff(x, 2) for xy in record.planes.values() for x in xy])
-    return float(np.median(np.abs(d2 - np.median(d2))) / 0.6745 / math.sqrt(6.0))
+    return _white_noise_sd([x for xy in record.planes.values() for x in xy], 2)
+
+
+def _white_noise_sd(channels: list[np.ndarray], order: int) -> float:
+    """The white noise σ of channels whose own motion is smooth at their rate, from their
+    ``order``-th differences (robust to the impacts): MAD/0.6745 over √(the differences'
+    variance gain: 2 for the first, 6 for the second)."""
+    d = np.concatenate([np.diff(c, order) for c in channels])
+    gain = {1: 2.0, 2: 6.0}[order]
+    return float(np.median(np.abs(d - np.median(d))) / 0.6745 / math.sqrt(gain))
 
 
 def _windows(record: Record, cfg: Config, sigma: float) -> np.ndarray:
@@ -503,8 +511,7 @@ def _support_force(mass: float, accel: tuple[np.ndarray, np.ndarray], gravity: n
     mag = np.hypot(sx, sy)
     ux, uy = sx / np.maximum(mag, 1e-300), sy / np.maximum(mag, 1e-300)
     var = ux * ux * P[:, 0, 0] + uy * uy * P[:, 1, 1] + 2 * ux * uy * P[:, 0, 1]
-    d = np.concatenate([np.diff(ax), np.diff(ay)])
-    sigma_a = float(np.median(np.abs(d - np.median(d))) / 0.6745 / math.sqrt(2.0))
+    sigma_a = _white_noise_sd([ax, ay], 1)
     contact = np.abs(ux * f[:, 0] + uy * f[:, 1])
     sd = np.sqrt(np.maximum(var, 0.0) + (mass * sigma_a) ** 2 + (rel * contact) ** 2)
     return mag, sd

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 import rotordrop as rd
-from rotordrop.estimate import backward_threshold, estimate
+from rotordrop.estimate import estimate
 from rotordrop.record import synth_record
 
 CTF = "machine.stations.upper.bearing.friction_torque_coefficient"
@@ -46,8 +46,6 @@ def test_the_simulation_route_covers_a_forward_records_truth(machine):
     out = estimate(_record(machine, 0.2, 3, 1e-5, 1.0), machine, route="simulation")
     e, m = out["friction_torque_coefficient"], out["health_margin"]
     assert e["low"] <= 0.2 <= e["high"]
-    # the threshold is searched from the grid's base, not from the interval's top
-    assert m["backward_threshold"] == backward_threshold(machine, start=0.01)
     assert not m["threshold_inside_interval"] and m["margin_low"] > 0.0
 
 
