@@ -212,3 +212,38 @@ def test_bad_studies_are_refused(short, tmp_path):
     (out2 / "cases" / "0123456789abcdef.json").write_text('{"case_id": "0123456789abcdef"}')
     with pytest.raises(ValueError, match="does not belong to this study"):
         sweep(short, SweepSpec(grid={CTF: [0.1]}), "serial", out_dir=out2, resume=True)
+
+
+def test_a_pool_that_breaks_between_results_loses_no_case(monkeypatch):
+    """A worker may die after the last result came in, so that the next submit finds the pool
+    broken: that case never ran, and goes back uncharged (CI once met the race in the test
+    above). A stand-in pool breaks at its second submit; every case still gives one row."""
+    from concurrent.futures import Future
+    from concurrent.futures.process import BrokenProcessPool
+
+    from rotordrop.sweep import engine
+    from rotordrop.sweep.spec import Case
+
+    class BreaksOnce:
+        submits = 0
+
+        def __init__(self, *args, **kwargs):
+            self._processes = {}
+
+        def submit(self, fn, c):
+            BreaksOnce.submits += 1
+            if BreaksOnce.submits == 2:
+                raise BrokenProcessPool("a worker died")
+            f = Future()
+            f.set_result(fn(c))
+            return f
+
+        def shutdown(self, wait=True, cancel_futures=False):
+            pass
+
+    monkeypatch.setattr(engine, "ProcessPoolExecutor", BreaksOnce)
+    cases = [Case(index=i, overrides={}, seed=i, case_id=f"c{i}", config_json="{}", expected_cost=1.0)
+             for i in range(5)]
+    rows = []
+    engine._run_pool(cases, lambda c: c.index, rows.append, 2)
+    assert sorted(rows) == [0, 1, 2, 3, 4] and BreaksOnce.submits == 6

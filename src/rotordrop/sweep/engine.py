@@ -99,7 +99,13 @@ def _run_pool(cases: list[Case], call: Callable[[Case], Row], on_row: Callable[[
             while (queue and not broken) or inflight:
                 while queue and not broken and len(inflight) < size:
                     c = queue.popleft()
-                    inflight[pool.submit(call, c)] = c
+                    try:
+                        inflight[pool.submit(call, c)] = c
+                    except BrokenProcessPool:
+                        # A worker died after the last result came in: this case never ran,
+                        # so it goes back uncharged; those in flight say which died.
+                        queue.appendleft(c)
+                        broken = True
                 done, _ = wait(list(inflight), return_when=FIRST_COMPLETED)
                 for f in done:
                     c = inflight.pop(f)
