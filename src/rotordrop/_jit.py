@@ -79,4 +79,17 @@ def _install() -> None:
 
 
 _install()
-njit = _numba_njit
+
+
+def njit(*args, borrowed: bool = False, **options):
+    """Numba's ``njit``; ``borrowed=True`` compiles without reference counting (Numba's NRT).
+
+    Numba counts the references of every array a function binds, views and arguments alike,
+    with two atomic instructions each; on the integrator's hot path (the right-hand sides, the
+    step, the event and output code) those counts took more than half of a step's time. A
+    borrowed function only borrows arrays: it may index and slice them, but it must neither
+    create an array (Numba refuses to compile that) nor return one (a caller that counts
+    references would release it once too often) — the architecture test checks both."""
+    if borrowed:
+        options["_nrt"] = False
+    return _numba_njit(*args, **options)

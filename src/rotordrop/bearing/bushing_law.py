@@ -31,13 +31,13 @@ from .._jit import njit
 HALF_WIDTH_LIMIT = 0.25
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def conforming_radius(R1: float, R2: float) -> float:
     """R of a sleeve of radius R_1 in a bore of R_2: 1/R = 1/R_1 − 1/R_2."""
     return R1 * R2 / (R2 - R1)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_half_width(P: float, R1: float, R2: float, h1: float, h2: float) -> float:
     """Hertz's half-width a = √(4 P R/(π E*)) (m) of the conforming pair's contact under P per
     length (Johnson 1985, §4.3)."""
@@ -46,7 +46,7 @@ def bushing_half_width(P: float, R1: float, R2: float, h1: float, h2: float) -> 
     return np.sqrt(4.0 * P * conforming_radius(R1, R2) * (h1 + h2) / np.pi)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_approach(P: float, R1: float, R2: float, h1: float, h2: float) -> float:
     """δ (m) of the sleeve's axis towards the bore's under P (N/m) per unit length."""
     if P <= 0.0:
@@ -56,7 +56,7 @@ def bushing_approach(P: float, R1: float, R2: float, h1: float, h2: float) -> fl
                         + h2 * (2.0 * np.log(4.0 * R2 / a) - 1.0))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_pressure_load(p0: float, L: float, R1: float, R2: float, h1: float,
                           h2: float) -> float:
     """The force (N) at which Hertz's p0 = √(F E*/(π L R)) of the conforming pair reaches
@@ -64,7 +64,7 @@ def bushing_pressure_load(p0: float, L: float, R1: float, R2: float, h1: float,
     return np.pi * L * conforming_radius(R1, R2) * p0 * p0 * (h1 + h2)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_width_load(L: float, R1: float, R2: float, h1: float, h2: float) -> float:
     """The force (N) at which the contact's half-width reaches ``HALF_WIDTH_LIMIT`` R_1 (the
     inverse of ``bushing_half_width``)."""
@@ -72,7 +72,7 @@ def bushing_width_load(L: float, R1: float, R2: float, h1: float, h2: float) -> 
     return L * np.pi * a * a / (4.0 * conforming_radius(R1, R2) * (h1 + h2))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_limit_load(p_limit: float, L: float, R1: float, R2: float, h1: float,
                        h2: float) -> float:
     """The force that ends the model's range: p0 at ``p_limit`` or the width limit, whichever
@@ -82,7 +82,7 @@ def bushing_limit_load(p_limit: float, L: float, R1: float, R2: float, h1: float
     return by_p if by_p < by_a else by_a
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _width_limit(L: float, R1: float, R2: float, h1: float, h2: float
                  ) -> tuple[float, float, float]:
     """(P_w, δ_w, dδ/dP at P_w): the load per length at a = HALF_WIDTH_LIMIT R_1, where the
@@ -92,7 +92,7 @@ def _width_limit(L: float, R1: float, R2: float, h1: float, h2: float
     return Pw, dw, dw / Pw - (h1 + h2) / np.pi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_force(delta: float, L: float, R1: float, R2: float, h1: float,
                   h2: float) -> tuple[float, float]:
     """(F, k): the force (N) of the contact at approach δ (m) and its tangent stiffness dF/dδ
@@ -121,7 +121,7 @@ def bushing_force(delta: float, L: float, R1: float, R2: float, h1: float,
     return P * L, L / slope
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def bushing_deflection(F: float, L: float, R1: float, R2: float, h1: float, h2: float) -> float:
     """δ (m) under the force F (N) along L: ``bushing_approach``, continued along its tangent
     beyond the width limit (the inverse of ``bushing_force``)."""

@@ -18,7 +18,7 @@ from .layout import R_ALPHA0, R_EPS_MODE, R_KN, R_SG, R_Z
 from .sjovall import sjovall_from_u
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def groove_centre_offsets(dr: float, da: float, SG: float, alpha0: float) -> tuple[float, float]:
     """Radial and axial distance of the groove curvature centres at the most loaded ball.
 
@@ -32,21 +32,21 @@ def groove_centre_offsets(dr: float, da: float, SG: float, alpha0: float) -> tup
     return Ar, Aa
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def loaded_contact_angle(dr: float, da: float, SG: float, alpha0: float) -> float:
     """α'_c = atan2(S_G sin α_c + δ_a, S_G cos α_c + δ_r) (model.md Eq. 4.7)."""
     Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
     return np.arctan2(Aa, Ar)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def max_ball_deflection(dr: float, da: float, SG: float, alpha0: float) -> float:
     """δ_max = √(A_r² + A_a²) − S_G of the most loaded ball (model.md Eq. 4.7)."""
     Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
     return np.sqrt(Ar * Ar + Aa * Aa) - SG
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def load_distribution_u(dr: float, da: float, SG: float, alpha0: float, mode: float,
                         dAr: float = 0.0, dAa: float = 0.0, dSG: float = 0.0) -> float:
     """u = ε/(1+ε) of the load-distribution factor, 0 when the row carries nothing.
@@ -84,7 +84,7 @@ def load_distribution_u(dr: float, da: float, SG: float, alpha0: float, mode: fl
     return dmax / den
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def row_forces_sjovall(dr: float, da: float, p: np.ndarray, off: int, dAr: float = 0.0,
                        dAa: float = 0.0, dSG: float = 0.0) -> tuple[float, float, float]:
     """(F_r, F_a, Q_max) of one row for radial deflection δ_r and axial deflection δ_a.
@@ -118,7 +118,7 @@ def row_forces_sjovall(dr: float, da: float, p: np.ndarray, off: int, dAr: float
     return Z * Qmax * jr * Ar / A, Z * Qmax * ja * Aa / A, Qmax
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def row_forces_per_ball(
     dr: float, da: float, p: np.ndarray, off: int, phase_rad: float, dAr: float = 0.0,
     dAa: float = 0.0, dSG: float = 0.0,
@@ -155,7 +155,7 @@ def row_forces_per_ball(
     return Fr, Fa, Qmax
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def row_forces(
     dr: float, da: float, p: np.ndarray, off: int, method: int, dAr: float = 0.0,
     dAa: float = 0.0, dSG: float = 0.0,
@@ -166,7 +166,7 @@ def row_forces(
     return row_forces_sjovall(dr, da, p, off, dAr, dAa, dSG)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def pair_forces(
     dr: float, da: float, p: np.ndarray, off: int, method: int, dAr: float = 0.0,
     dAa: float = 0.0, dSG: float = 0.0,

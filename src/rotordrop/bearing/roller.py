@@ -62,7 +62,7 @@ def _tabulate_line() -> np.ndarray:
 _JR_LINE = _tabulate_line()
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def line_jr_from_u(u: float) -> float:
     """J_r of line contact as a function of u = ε/(1+ε) ∈ [0, 1]. Compiled, O(1)."""
     if u <= 0.0 or u >= 1.0:
@@ -75,7 +75,7 @@ def line_jr_from_u(u: float) -> float:
     return _JR_LINE[i] + f * (_JR_LINE[i + 1] - _JR_LINE[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def roller_radial_force(dr: float, k_n: float, n_rollers: float, clearance_d: float
                         ) -> tuple[float, float]:
     """(F_r, Q_max) of a cylindrical roller bearing whose inner ring is deflected radially by

@@ -88,7 +88,7 @@ def _tabulate(n: float = POINT) -> tuple[np.ndarray, np.ndarray]:
 _JR_TABLE, _JA_TABLE = _tabulate()
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def sjovall_from_u(u: float) -> tuple[float, float]:
     """J_r, J_a as functions of u = ε/(1+ε) ∈ [0, 1] (u = 1 is ε = ∞). Compiled, O(1)."""
     if u <= 0.0:

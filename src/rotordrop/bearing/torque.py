@@ -15,7 +15,7 @@ from .layout import R_C0, R_DM, R_F0, R_FY, R_FZ, R_NU, R_P1_MODE, R_X0, R_Y0
 RAD_S_TO_RPM = 30.0 / np.pi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def viscous_torque_Nm(speed_rad_s: float, p: np.ndarray, off: int) -> float:
     """M0 = 1e-7 f0 (ν n)^(2/3) d_m³ for ν n ≥ 2000, else 160e-7 f0 d_m³ (N mm → N m).
 
@@ -29,7 +29,7 @@ def viscous_torque_Nm(speed_rad_s: float, p: np.ndarray, off: int) -> float:
     return 1e-10 * p[off + R_F0] * max(c * c, 160.0) * dm_mm * dm_mm * dm_mm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def load_torque_Nm(Fr_N: float, Fa_N: float, p: np.ndarray, off: int) -> float:
     """M1 = f1 P1 d_m with f1 = z (P0/C0)^y (Palmgren; Harris & Kotzalas 2007).
 
@@ -50,7 +50,7 @@ def load_torque_Nm(Fr_N: float, Fa_N: float, p: np.ndarray, off: int) -> float:
     return 1e-3 * f1 * P1 * p[off + R_DM] * 1e3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def row_friction_torque_Nm(
     speed_rad_s: float, Fr_N: float, Fa_N: float, p: np.ndarray, off: int
 ) -> float:

@@ -27,7 +27,7 @@ from .layout import (
 )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def log_peak(
     ch: int, t_pk: float, v: float, ball: bool, ptr: np.ndarray, clog: np.ndarray, cstate: np.ndarray
 ) -> None:
@@ -51,7 +51,7 @@ def log_peak(
             clog[row, LG_T_PEAK] = t_pk
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def log_contacts(
     ch_slot: np.ndarray, ch_force: np.ndarray, ch_secondary: np.ndarray, ch_onset: np.ndarray,
     peak_obs: np.ndarray, t: float, mode: np.ndarray, o: np.ndarray, extra: np.ndarray,
@@ -102,7 +102,7 @@ def log_contacts(
             cstate[ch, CS_QMAX] = q_now
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def log_row(
     ch: int, t_on: float, t_off: float, peak: float, t_peak: float, qmax: float, ptr: np.ndarray,
     clog: np.ndarray, cstate: np.ndarray, stats: np.ndarray,

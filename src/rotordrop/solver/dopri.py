@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import njit
+from .buffers import copy_into
 from .contract import rhs
 
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
@@ -38,7 +39,7 @@ DP_P = np.array(
 )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.ndarray) -> None:
     """Shampine's interpolant at t0 + θh into ``out``."""
     t1 = theta
@@ -55,7 +56,7 @@ def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.n
         out[i] = y0[i] + h * s
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def rk_step(
     model, t: float, y: np.ndarray, f: np.ndarray, h: float, mode: np.ndarray, p: np.ndarray,
     K: np.ndarray, ytmp: np.ndarray, ynew: np.ndarray, o: np.ndarray, work: np.ndarray,
@@ -66,7 +67,7 @@ def rk_step(
     holds the observables at the new point.
     """
     n = y.size
-    K[0, :] = f
+    copy_into(K[0], f)
     for s in range(1, 7):
         for i in range(n):
             acc = 0.0
@@ -76,11 +77,11 @@ def rk_step(
                     acc += a * K[j, i]
             ytmp[i] = y[i] + h * acc
         if s == 6:
-            ynew[:] = ytmp
+            copy_into(ynew, ytmp)
         rhs(model, t + DP_C[s] * h, ytmp, mode, p, K[s], o, work)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _error_sum(K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: np.ndarray,
                rtol: float, i0: int, i1: int, acc: float) -> float:
     """``acc`` plus the squared scaled errors of the states i0 … i1 − 1."""
@@ -95,7 +96,7 @@ def _error_sum(K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: n
     return acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def error_norm(
     K: np.ndarray, h: float, y: np.ndarray, ynew: np.ndarray, atol: np.ndarray, rtol: float,
     n_err: int, tail0: int = 0, tail1: int = 0,

@@ -36,6 +36,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .._jit import njit
+from .buffers import copy_into, copy_rows_into
 from .contact_log import log_contacts
 from .contract import (
     R_FORCE,
@@ -145,7 +146,7 @@ class PeakMemory(NamedTuple):
     s: np.ndarray
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _write_outputs(
     model, peak_obs: np.ndarray, t0: float, t1: float, h: float, y: np.ndarray, K: np.ndarray,
     mode: np.ndarray, p: np.ndarray, out_y: np.ndarray, out_o: np.ndarray, out_mode: np.ndarray,
@@ -171,8 +172,8 @@ def _write_outputs(
         dense_state(y, K, h, theta, ys)
         rhs(model, ts, ys, mode, p, dys, os, work)
         stats[ST_RHS] += 1.0
-        out_y[k, :] = ys
-        out_o[k, :] = os
+        copy_into(out_y[k], ys)
+        copy_into(out_o[k], os)
         for j in range(mode.size):
             out_mode[k, j] = mode[j]
         for j in range(peak_obs.size):
@@ -182,7 +183,7 @@ def _write_outputs(
         ptr[PTR_NEXT] += 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _switch(
     model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
     o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray, stats: np.ndarray,
@@ -195,7 +196,7 @@ def _switch(
     events(model, y, mode, p, o_cur, g_cur)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _repair_contacts(
     model, contact_events: np.ndarray, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
     f: np.ndarray, o_cur: np.ndarray, g_cur: np.ndarray, work: np.ndarray, sv: np.ndarray,
@@ -217,7 +218,7 @@ def _repair_contacts(
             return
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _repair_slips(
     model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, f: np.ndarray,
     o_cur: np.ndarray, g_cur: np.ndarray, g_start: np.ndarray, scale: np.ndarray, work: np.ndarray,
@@ -240,6 +241,34 @@ def _repair_slips(
             stats[ST_SLIP_REPAIRS] += 1.0
 
 
+class Scratch(NamedTuple):
+    """The loop's working arrays, made once per ``integrate`` call: the stages, the states,
+    observables and event values at trial points, and the peak search's samples."""
+
+    K: np.ndarray
+    K0: np.ndarray  # zeros: the stages of the zero-length step that closes a run
+    ytmp: np.ndarray
+    ynew: np.ndarray
+    ys: np.ndarray
+    dys: np.ndarray
+    yq: np.ndarray
+    dyq: np.ndarray
+    o_new: np.ndarray
+    os: np.ndarray
+    oq: np.ndarray
+    g_new: np.ndarray
+    g_start: np.ndarray
+    gs: np.ndarray
+    gd_cur: np.ndarray
+    gd_new: np.ndarray
+    scale: np.ndarray
+    v_start: np.ndarray
+    v_end: np.ndarray
+    v_loc: np.ndarray
+    tq: np.ndarray
+    vq: np.ndarray
+
+
 @njit(cache=True, error_model="numpy")
 def integrate(
     model, t: float, t_return: float, t_final: float, st: State, p: np.ndarray, atol: np.ndarray,
@@ -247,11 +276,35 @@ def integrate(
 ) -> float:
     """Advance (t, y, f, mode) in place until t ≥ ``t_return``; returns the time reached.
 
-    Steps end where the error control puts them and at ``t_final`` only. ``h_state`` =
-    [proposed step, previous error norm, 1 if the last attempt was rejected]; ``o_cur`` and
-    ``g_cur`` hold the observables and event values at (t, y); ``pk_*`` remember the last
-    accepted step for the peak search. ``stats[ST_STATUS]`` ≠ 0 ends the run early.
+    Steps end where the error control puts them and at ``t_final`` only.
+    ``stats[ST_STATUS]`` ≠ 0 ends the run early. This makes the loop's working arrays; the
+    loop itself (``_advance``) counts no references (see ``_jit.njit``).
     """
+    n = st.y.size
+    n_o = st.o.size
+    n_g = st.g.size
+    n_peak = wiring_of(model).peak_obs.size
+    n_q = 4 + PEAK_REFINE * n_peak
+    sc = Scratch(
+        np.empty((7, n)), np.zeros((7, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+        np.empty(n), np.empty(n),
+        # zeros: a model leaves the observables it lacks untouched
+        np.zeros(n_o), np.zeros(n_o), np.zeros(n_o),
+        np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g),
+        np.empty(n_peak), np.empty(n_peak), np.empty(n_peak), np.empty(n_q),
+        np.empty((n_q, n_peak)),
+    )
+    return _advance(model, t, t_return, t_final, st, p, atol, sv, stats, out, mem, sc)
+
+
+@njit(cache=True, error_model="numpy", borrowed=True)
+def _advance(
+    model, t: float, t_return: float, t_final: float, st: State, p: np.ndarray, atol: np.ndarray,
+    sv: np.ndarray, stats: np.ndarray, out: Output, mem: PeakMemory, sc: Scratch,
+) -> float:
+    """``integrate``'s loop. ``h_state`` = [proposed step, previous error norm, 1 if the last
+    attempt was rejected]; ``o_cur`` and ``g_cur`` hold the observables and event values at
+    (t, y); ``pk_*`` remember the last accepted step for the peak search."""
     y = st.y
     f = st.f
     mode = st.mode
@@ -289,28 +342,27 @@ def integrate(
     valid_obs = w.valid_obs
     valid_stat = w.valid_stat
     room = 2 * ch_slot.size + 2  # layout.log_room
-    n = y.size
-    K = np.empty((7, n))
-    ytmp = np.empty(n)
-    ynew = np.empty(n)
-    ys = np.empty(n)
-    dys = np.empty(n)
-    yq = np.empty(n)
-    dyq = np.empty(n)
-    o_new = np.zeros(o_cur.size)  # zeros: a model leaves the observables it lacks untouched
-    os = np.zeros(o_cur.size)
-    oq = np.zeros(o_cur.size)
-    g_new = np.empty(g_cur.size)
-    g_start = np.empty(g_cur.size)
-    gs = np.empty(g_cur.size)
-    gd_cur = np.empty(g_cur.size)
-    gd_new = np.empty(g_cur.size)
-    scale = np.empty(g_cur.size)
-    v_start = np.empty(n_peak)
-    v_end = np.empty(n_peak)
-    v_loc = np.empty(n_peak)
-    tq = np.empty(4 + PEAK_REFINE * n_peak)
-    vq = np.empty((4 + PEAK_REFINE * n_peak, n_peak))
+    K = sc.K
+    ytmp = sc.ytmp
+    ynew = sc.ynew
+    ys = sc.ys
+    dys = sc.dys
+    yq = sc.yq
+    dyq = sc.dyq
+    o_new = sc.o_new
+    os = sc.os
+    oq = sc.oq
+    g_new = sc.g_new
+    g_start = sc.g_start
+    gs = sc.gs
+    gd_cur = sc.gd_cur
+    gd_new = sc.gd_new
+    scale = sc.scale
+    v_start = sc.v_start
+    v_end = sc.v_end
+    v_loc = sc.v_loc
+    tq = sc.tq
+    vq = sc.vq
     event_scales(model, p, scale)
     rtol = sv[SV_RTOL]
     h_min = sv[SV_HMIN]
@@ -390,7 +442,7 @@ def integrate(
                     # The peak channels at the event in the step's own mode: from the search,
                     # or the step end's if the search never left it.
                     if moved:
-                        v_end[:] = v_loc
+                        copy_into(v_end, v_loc)
                     else:
                         for j in range(n_peak):
                             v_end[j] = abs(o_new[peak_obs[j]])
@@ -406,13 +458,13 @@ def integrate(
                     stats[ST_GRAZING] += 1.0
                     have_end = moved
                     if moved:
-                        v_end[:] = v_loc
+                        copy_into(v_end, v_loc)
         stats[ST_ACC] += 1.0
         for j in range(n_peak):
             v_start[j] = abs(o_cur[peak_obs[j]])
         drift = False
         if first >= 0:
-            g_start[:] = g_cur
+            copy_into(g_start, g_cur)
             t_ev = t + theta_first * h
             _write_outputs(
                 model, peak_obs, t, t_ev, h, y, K, mode, p, out_y, out_o, out_mode, out_peak, peak,
@@ -436,7 +488,7 @@ def integrate(
             swapped = not swapped
             dt = t_ev - t
             t = t_ev
-            y[:] = ys
+            copy_into(y, ys)
             _switch(model, first, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             # Events at the same instant (both ABs of a symmetric rotor, say): after the first
             # switch their functions are already past zero and would never be seen crossing,
@@ -460,7 +512,7 @@ def integrate(
                     oq, work, stats, tq, vq, clog, cstate,
                 )
             remember_step(n_peak, t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
-            f[:] = K[6]
+            copy_into(f, K[6])
             K, pk_K = pk_K, K  # this step's stages are now the remembered ones
             swapped = not swapped
             dt = h
@@ -470,10 +522,10 @@ def integrate(
                 if scale[k] == 0.0 and g_cur[k] <= 0.0 and g_new[k] < g_cur[k]:
                     drift = True
             if drift:
-                g_start[:] = g_cur
-            y[:] = ynew
-            o_cur[:] = o_new
-            g_cur[:] = g_new
+                copy_into(g_start, g_cur)
+            copy_into(y, ynew)
+            copy_into(o_cur, o_new)
+            copy_into(g_cur, g_new)
             if drift:
                 _repair_slips(model, t, y, mode, p, f, o_cur, g_cur, g_start, scale, work, sv, stats)
             # PI step-size control.
@@ -493,7 +545,7 @@ def integrate(
             _repair_contacts(model, contact_events, t, y, mode, p, f, o_cur, g_cur, work, sv, stats)
             event_rates(model, y, mode, p, gd_cur)
         else:
-            gd_cur[:] = gd_new
+            copy_into(gd_cur, gd_new)
         rejected_last = False
 
         log_contacts(
@@ -530,11 +582,11 @@ def integrate(
 
     if swapped:
         # The remembered stages sit in this call's own buffer: hand them back in the caller's.
-        K[:, :] = pk_K
+        copy_rows_into(K, pk_K)
     if stats[ST_STATUS] == STATUS_RUNNING and t >= t_final:
         # Close the run with the sample at t_final, if it falls on the output grid.
         _write_outputs(
-            model, peak_obs, t, t, 1.0, y, np.zeros((7, n)), mode, p, out_y, out_o, out_mode,
+            model, peak_obs, t, t, 1.0, y, sc.K0, mode, p, out_y, out_o, out_mode,
             out_peak, peak, ptr, dt_out, ys, dys, os, work, stats, True,
         )
     h_state[0] = h
@@ -543,7 +595,7 @@ def integrate(
     return t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def start(model, t: float, st: State, p: np.ndarray) -> None:
     """Make the initial modes consistent and fill the derivative, observables and event values
     at (t, y): what ``integrate`` expects of its state on the first call."""

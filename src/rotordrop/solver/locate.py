@@ -17,7 +17,7 @@ GRAZING_XTOL = 1e-3
 GOLDEN = 0.3819660112501051
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def locate_event(
     model, peak_obs: np.ndarray, ev: int, t: float, h: float, y: np.ndarray, K: np.ndarray,
     mode: np.ndarray, p: np.ndarray, g_lo: float, g_hi: float, b_hi: float, ys: np.ndarray,
@@ -62,7 +62,7 @@ def locate_event(
     return b, moved
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _minus_contact(
     model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
     p: np.ndarray, theta: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
@@ -76,7 +76,7 @@ def _minus_contact(
     return -gs[k]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def deepest_point(
     model, k: int, t0: float, h: float, y0: np.ndarray, K: np.ndarray, mode: np.ndarray,
     p: np.ndarray, x0: float, ys: np.ndarray, dys: np.ndarray, os: np.ndarray, gs: np.ndarray,
@@ -150,7 +150,7 @@ def deepest_point(
     return x, fxm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def grazing_crossing(
     model, peak_obs: np.ndarray, k: int, t: float, h: float, y: np.ndarray, K: np.ndarray,
     mode: np.ndarray, p: np.ndarray, g0: float, g1: float, d0: float, d1: float, margin: float,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import njit
+from .buffers import copy_into
 from .contact_log import log_peak
 from .contract import rhs
 from .dopri import dense_state
@@ -21,7 +22,7 @@ PK_T0, PK_H, PK_THETA, PK_HAVE = 0, 1, 2, 3
 PK_VS = 4  # + n_peak: channel values at the step start; + 2 n_peak: at its end
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def record_peak(
     peak_obs: np.ndarray, i_force: int, ch_force: np.ndarray, ch_secondary: np.ndarray, j: int,
     t_pk: float, v: float, out_peak: np.ndarray, peak: np.ndarray, ptr: np.ndarray, dt_out: float,
@@ -47,7 +48,7 @@ def record_peak(
             log_peak(ch, t_pk, v, True, ptr, clog, cstate)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _vertex(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) -> tuple[float, float]:
     """Vertex (time, height) of the parabola through three points; (t1, v1) if it is not a
     maximum inside [t0, t2]."""
@@ -62,7 +63,7 @@ def _vertex(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) ->
     return t_v, v1 + (t_v - t1) * (d1 + curv * (t_v - t0))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _rises_then_falls(n_peak: int, j: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
     """Channel j rose over the previous step and falls over this one: a maximum in between."""
     va = pk_s[PK_VS + j]
@@ -70,7 +71,7 @@ def _rises_then_falls(n_peak: int, j: int, v_start: np.ndarray, v_end: np.ndarra
     return vb >= va and v_end[j] <= v_start[j] and (vb > va or v_start[j] > v_end[j])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def peak_candidate(n_peak: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np.ndarray) -> bool:
     """Whether any channel has a maximum at the junction (the cheap test before the search)."""
     if pk_s[PK_HAVE] == 0.0:
@@ -81,7 +82,7 @@ def peak_candidate(n_peak: int, v_start: np.ndarray, v_end: np.ndarray, pk_s: np
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _worth_locating(
     n_peak: int, j: int, t: float, h: float, theta_end: float, v_start: np.ndarray,
     v_end: np.ndarray, pk_s: np.ndarray,
@@ -97,7 +98,7 @@ def _worth_locating(
     return v_v - vb > PEAK_EXCESS * vb
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def locate_peaks(
     model, peak_obs: np.ndarray, i_force: int, ch_force: np.ndarray, ch_secondary: np.ndarray,
     t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray, mode: np.ndarray,
@@ -183,14 +184,14 @@ def locate_peaks(
         stats[ST_PEAKS] += 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def remember_step(
     n_peak: int, t: float, h: float, theta_end: float, y: np.ndarray, K: np.ndarray,
     mode: np.ndarray, v_start: np.ndarray, v_end: np.ndarray, pk_y: np.ndarray, pk_K: np.ndarray,
     pk_mode: np.ndarray, pk_s: np.ndarray,
 ) -> None:
-    pk_y[:] = y  # the stages are not copied: the integrator swaps its K with pk_K
-    pk_mode[:] = mode
+    copy_into(pk_y, y)  # the stages are not copied: the integrator swaps its K with pk_K
+    copy_into(pk_mode, mode)
     pk_s[PK_T0] = t
     pk_s[PK_H] = h
     pk_s[PK_THETA] = theta_end

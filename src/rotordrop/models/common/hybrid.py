@@ -54,19 +54,19 @@ def contact_table(n_event: int, contacts: dict[int, tuple[int, int, int, int, bo
 OPPOSING_SLIP = 1e-9
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _sign(v: float) -> int:
     return 1 if v > 0.0 else (-1 if v < 0.0 else 0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _direction(v: float) -> int:
     """The direction of a motion about to be opposed by friction (+1 when there is none)."""
     return _sign(v) if v != 0.0 else 1
 
 
 @takes_model
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def try_stick(model, i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
               dy: np.ndarray, o: np.ndarray, work: np.ndarray, velocity: float) -> None:
     """Enter stick on interface ``i`` if its stick force is within the bound; else slip the way
@@ -83,7 +83,7 @@ def try_stick(model, i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.nd
     mode[slot] = s
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def start_friction(model, i: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
                    dy: np.ndarray, o: np.ndarray, work: np.ndarray, stick_velocity: float) -> None:
     """A new contact's friction starts in stick if it slides slower than ``stick_velocity``,
@@ -96,7 +96,7 @@ def start_friction(model, i: int, t: float, y: np.ndarray, mode: np.ndarray, p: 
 
 
 @takes_model
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def apply_event(model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
                 dy: np.ndarray, o: np.ndarray, work: np.ndarray, stick_velocity: float,
                 stats: np.ndarray) -> None:
@@ -135,7 +135,7 @@ def apply_event(model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np
 
 
 @takes_model
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def settle_modes(model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray,
                  o: np.ndarray, work: np.ndarray) -> None:
     """Make the modes consistent at (t, y) after a switch.
@@ -185,7 +185,7 @@ def settle_modes(model, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray
 
 
 @takes_model
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def turn_slip(model, ev: int, t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray,
               dy: np.ndarray, o: np.ndarray, work: np.ndarray, stick_velocity: float) -> bool:
     """If the interface of event ``ev`` slips faster than ``stick_velocity`` against its mode's

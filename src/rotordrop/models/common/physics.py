@@ -12,7 +12,7 @@ from ..._jit import njit
 from ...bearing.torque import load_torque_Nm, viscous_torque_Nm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def unbalance_force(U: float, spin_speed: float, spin_angle: float) -> tuple[float, float]:
     """AB-plane unbalance ("centrifugal") force U Ω² (cos θ, sin θ) (model.md Eq. 2.9).
 
@@ -23,7 +23,7 @@ def unbalance_force(U: float, spin_speed: float, spin_angle: float) -> tuple[flo
     return f * np.cos(spin_angle), f * np.sin(spin_angle)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def polar_kinematics(x: float, y: float, vx: float, vy: float) -> tuple[float, float, float, float, float]:
     """(r, n_x, n_y, ṙ, r α̇) of an AB-plane point: eccentricity, its unit normal, radial rate and
     tangential speed (model.md Eq. 1.2); at r = 0 the normal is +x and both rates are 0."""
@@ -33,7 +33,7 @@ def polar_kinematics(x: float, y: float, vx: float, vy: float) -> tuple[float, f
     return r, 1.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def lateral_acceleration_model_a(
     Fx: float, Fy: float, vx: float, vy: float, M_e: float, G: float
 ) -> tuple[float, float]:
@@ -41,7 +41,7 @@ def lateral_acceleration_model_a(
     return (Fx - G * vy) / M_e, (Fy + G * vx) / M_e
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def sliding_velocity(
     r_alpha_dot: float, journal_radius: float, spin_speed: float, ring_radius: float,
     ring_speed: float,
@@ -50,13 +50,13 @@ def sliding_velocity(
     return r_alpha_dot + journal_radius * spin_speed - ring_radius * ring_speed
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def face_slip_velocity(face_radius: float, spin_speed: float, ring_speed: float) -> float:
     """End-face slip v_e = R_e (Ω − β̇) (model.md §6.4, default ASSUMPTION)."""
     return face_radius * (spin_speed - ring_speed)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def sopanen_damped_force(
     elastic_force: float, deflection: float, deflection_rate: float, c_d: float,
     exponent: float = 1.5,
@@ -74,13 +74,13 @@ def sopanen_damped_force(
     return (f if f > 0.0 else 0.0), k
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def coulomb_slip_force(mu: float, normal_force: float, slip_direction: float) -> float:
     """Kinetic Coulomb friction −μ N sgn(slip) on the faster body (model.md Eq. 6.1, 6.5, 6.6)."""
     return -mu * normal_force * slip_direction
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def axial_cylinder_friction(
     active: bool, mode: int, mass: float, vz: float, gravity: float, face_force: float,
     tau: float, normal_force: float, mu: float, mu_s: float, hyst: float,
@@ -106,7 +106,7 @@ def axial_cylinder_friction(
     return coulomb_slip_force(mu, normal_force, mode), 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def amb_decay(t: float, failure_time: float, decay_time: float) -> float:
     """The share of a failing AMB's force left at t: 1 before t_f, then exp(−(t − t_f)/τ) (the
     coil currents' decay after a power loss; τ = 0: lost at once) (model.md Eq. 2.3a)."""
@@ -117,7 +117,7 @@ def amb_decay(t: float, failure_time: float, decay_time: float) -> float:
     return np.exp(-(t - failure_time) / decay_time)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def amb_force(w: float, w_dot: float, stiffness: float, damping: float, bias: float,
               residual_stiffness: float, share: float) -> float:
     """One axis of a radial AMB plane (or the thrust AMB) at displacement w moving at ẇ: the
@@ -128,7 +128,7 @@ def amb_force(w: float, w_dot: float, stiffness: float, damping: float, bias: fl
     return share * (bias - stiffness * w - damping * w_dot) + (1.0 - share) * residual_stiffness * w
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def spin_drag_torque(spin_speed: float, constant: float, linear: float, quadratic: float) -> float:
     """The drag torque on the spin, −(T_0 sgn Ω + c_1 Ω + c_2 Ω |Ω|) (model.md Eq. 2.7d): the
     machine's own losses (seals, eddy currents, windage; windage ∝ Ω² as for a cylinder in
@@ -137,7 +137,7 @@ def spin_drag_torque(spin_speed: float, constant: float, linear: float, quadrati
     return -(constant * s + linear * spin_speed + quadratic * spin_speed * abs(spin_speed))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def support_force(
     x: float, y: float, vx: float, vy: float, stiffness: float, damping: float, gap: float,
     cubic: float,
@@ -175,7 +175,7 @@ def support_spring_energy(r, stiffness: float, gap: float, cubic: float):
     return 0.5 * stiffness * d * d + 0.25 * cubic * d ** 4
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def ring_friction_torque(
     ctf: float, speed_rad_s: float, FrA: float, FaA: float, FrB: float, FaB: float,
     pair: float, p: np.ndarray, off: int,

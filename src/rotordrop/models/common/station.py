@@ -33,14 +33,14 @@ from ...bearing.roller_bearing import LINE_EXPONENT
 from .physics import polar_kinematics, ring_friction_torque, sliding_velocity, sopanen_damped_force
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def fixed_ring(p: np.ndarray, row: int) -> bool:
     """True for a bearing with no ring to spin up (a bushing, model.md §15): its bore is the
     housing's, so the ring's state stays at rest and its torques vanish."""
     return p[row + R_KIND] == 2.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def bearing_load(
     dr: float, da: float, p: np.ndarray, row: int, pair: bool, dAr: float = 0.0,
     dAa: float = 0.0, dSG: float = 0.0,
@@ -66,7 +66,7 @@ def bearing_load(
 
 
 # Inlined where it is called: a call returning fifteen values costs a model-A run ~10 %.
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def station(
     x: float, yy: float, vx: float, vy: float, spin_speed: float, ring_speed: float,
     ring_stuck: bool, active: bool, da_c: float, carries_axial: bool, journal_radius: float,

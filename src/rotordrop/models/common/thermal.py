@@ -57,7 +57,7 @@ from .layout import (
 )
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def thermal_growth(y: np.ndarray, ty: int, p: np.ndarray, tp: int
                    ) -> tuple[float, float, float, float, float]:
     """(Δc, ΔA_r, ΔA_a, ΔS_G, δ_th) of a station whose network's states start at ``y[ty]``
@@ -92,7 +92,7 @@ def thermal_growth(y: np.ndarray, ty: int, p: np.ndarray, tp: int
     return dc, dAr, dAa, dSG, approach
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def thermal_rates(y: np.ndarray, ty: int, p: np.ndarray, tp: int, sliding_power: float,
                   rolling_power: float, dy: np.ndarray) -> None:
     """The network's state derivatives into ``dy[ty:]`` (nothing without a network).

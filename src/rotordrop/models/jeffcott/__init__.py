@@ -17,7 +17,7 @@ ST_ONSETS, ST_FIRST_CONTACT, ST_FIRST_INVALID = range(N_SOLVER_STAT, N_SOLVER_ST
 MODEL_STATS0 = (0.0, -1.0, -1.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
     K.apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, ST_ONSETS,
                   ST_FIRST_CONTACT)

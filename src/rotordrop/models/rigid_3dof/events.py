@@ -71,7 +71,7 @@ from ..common.physics import polar_kinematics
 from ..common.station import fixed_ring
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def event_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, g: np.ndarray) -> None:
     """Fill ``g`` (length N_EVENT) from the state, mode and observables at one point."""
     dr = o[O_R] - o[O_CLEAR]  # the clearance with its thermal growth
@@ -98,7 +98,7 @@ N_IFACE = 4
 IF_CYL, IF_FACE, IF_RING, IF_AX = range(N_IFACE)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
     """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``."""
     if i == IF_CYL:
@@ -127,7 +127,7 @@ def tables():
 HOOKS = {"interface": interface, "tables": tables}
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def contact_event_rates(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.ndarray) -> None:
     """Time derivatives of the contact event functions at ``y`` (the others are left at 0).
 
@@ -140,7 +140,7 @@ def contact_event_rates(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.n
     gd[EV_AXIAL] = -y[S_VZ] if mode[MD_AC] == 1 else y[S_VZ]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def contact_event_scales(p: np.ndarray, scale: np.ndarray) -> None:
     """The length each contact event function is measured against (clearance, axial gap); 0 for
     the events that are not contacts."""

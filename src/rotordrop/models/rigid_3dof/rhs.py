@@ -107,8 +107,10 @@ from ..common.station import fixed_ring, station
 from ..common.stick import solve_stick
 from ..common.thermal import thermal_growth, thermal_rates
 
+W_A, W_B, W_LAM, W_STUCK = 0, 9, 12, 15  # the stick system's place in ``work``
 
-@njit(cache=True, error_model="numpy")
+
+@njit(cache=True, borrowed=True, error_model="numpy")
 def evaluate(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray,
@@ -170,44 +172,42 @@ def evaluate(
         in_radial = True
 
     # ---- unknowns λ = (F_f, T_e, T_r) and the stick system (model.md §6.2, §7.3) ----------------
-    A = work[0:9].reshape((3, 3))
-    b = work[9:12]
-    lam = work[12:15]
-    stuck = work[15:18]
+    # In work: A (3×3, row-major) at W_A, b at W_B, λ at W_LAM, the stuck flags at W_STUCK.
     # A bushing has no ring: its sleeve is the housing's, the ring's terms drop out.
     fr = not fixed_ring(p, P_ROW)
     inv_ir = 1.0 / J_ir if fr else 0.0
-    A[0, 0] = 1.0 / M_e + R_j * R_j / Jp + R_i * R_i * inv_ir
-    A[0, 1] = R_j / Jp + R_i * inv_ir
-    A[0, 2] = -R_i * inv_ir
-    A[1, 0] = A[0, 1]
-    A[1, 1] = 1.0 / Jp + inv_ir
-    A[1, 2] = -inv_ir
-    A[2, 0] = A[0, 2]
-    A[2, 1] = A[1, 2]
-    A[2, 2] = inv_ir if fr else 1.0  # a bushing's: never stuck
+    work[W_A + 0] = 1.0 / M_e + R_j * R_j / Jp + R_i * R_i * inv_ir
+    work[W_A + 1] = R_j / Jp + R_i * inv_ir
+    work[W_A + 2] = -R_i * inv_ir
+    work[W_A + 3] = work[W_A + 1]
+    work[W_A + 4] = 1.0 / Jp + inv_ir
+    work[W_A + 5] = -inv_ir
+    work[W_A + 6] = work[W_A + 2]
+    work[W_A + 7] = work[W_A + 5]
+    work[W_A + 8] = inv_ir if fr else 1.0  # a bushing's: never stuck
     # Constraint rates with zero friction, and their Baumgarte targets.
-    b[0] = -dv / tau - ((Fu_t + G * rdot) / M_e - rdot * alpha_dot if r > 1e-3 * c else 0.0)
-    b[1] = -(Om - bd) / tau
-    b[2] = -bd / tau
+    work[W_B + 0] = -dv / tau - ((Fu_t + G * rdot) / M_e - rdot * alpha_dot if r > 1e-3 * c
+                                  else 0.0)
+    work[W_B + 1] = -(Om - bd) / tau
+    work[W_B + 2] = -bd / tau
 
     cyl = mode[MD_CYL]
     face = mode[MD_FACE]
     ring = mode[MD_RING]
-    stuck[0] = 1.0 if (in_radial and cyl == 0) else 0.0
-    stuck[1] = 1.0 if (in_axial and not lateral_face and face == 0) else 0.0
-    stuck[2] = 1.0 if (ring == 0 and fr) else 0.0
-    lam[0] = coulomb_slip_force(mu, N_cyl, cyl) if (in_radial and cyl != 0) else 0.0
-    lam[1] = (
+    work[W_STUCK + 0] = 1.0 if (in_radial and cyl == 0) else 0.0
+    work[W_STUCK + 1] = 1.0 if (in_axial and not lateral_face and face == 0) else 0.0
+    work[W_STUCK + 2] = 1.0 if (ring == 0 and fr) else 0.0
+    work[W_LAM + 0] = coulomb_slip_force(mu, N_cyl, cyl) if (in_radial and cyl != 0) else 0.0
+    work[W_LAM + 1] = (
         coulomb_slip_force(mu, Fz * R_e, face) if (in_axial and not lateral_face and face != 0)
         else 0.0
     )
-    lam[2] = -T_run * ring if (ring != 0 and fr) else 0.0
-    if stuck[0] + stuck[1] + stuck[2] > 0.0:
-        solve_stick(A, b, stuck, lam, 3)
-    Ff = lam[0]
-    Te = lam[1]
-    Tr = lam[2]
+    work[W_LAM + 2] = -T_run * ring if (ring != 0 and fr) else 0.0
+    if work[W_STUCK + 0] + work[W_STUCK + 1] + work[W_STUCK + 2] > 0.0:
+        solve_stick(work, W_A, W_B, W_LAM, W_STUCK, 3)
+    Ff = work[W_LAM + 0]
+    Te = work[W_LAM + 1]
+    Tr = work[W_LAM + 2]
 
     # Stick margins: bound (with hysteresis) minus the stick force; negative means slip.
     o[O_G_CYL] = mu_s * N_cyl * (1.0 + hyst) - abs(Ff)

@@ -71,12 +71,12 @@ IF_FACE = N_ST
 IF_AX = 2 * N_ST + 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _station_on(k: int, p: np.ndarray) -> bool:
     return k == 0 or p[PB_LOWER_ON] == 1.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _any_radial_contact(mode: np.ndarray, p: np.ndarray) -> bool:
     for k in range(N_ST):
         if _station_on(k, p) and mode[MB_RC_K[k]] == 1:
@@ -84,7 +84,7 @@ def _any_radial_contact(mode: np.ndarray, p: np.ndarray) -> bool:
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
     """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``
     (common.hybrid's hook)."""
@@ -121,7 +121,7 @@ def tables():
 HOOKS = {"interface": interface, "tables": tables}
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def event_values_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray, g: np.ndarray) -> None:
     """The event functions (this runs twice per step; ``interface`` serves the rarer event
     handling). A station switched off has none (+1)."""
@@ -147,7 +147,7 @@ def event_values_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
     g[EV_AX] = (m * (y[B_VZ] - y[B_SVZ]) if m != 0 else o[O_G_AX]) if ax_on else 1.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np.ndarray) -> None:
     """Model B's contact event rates: ṙ at each AB point, −ż at the end face (both relative to
     the bearing's housing), signed as g (0 for the other events)."""
@@ -162,7 +162,7 @@ def contact_event_rates_b(y: np.ndarray, mode: np.ndarray, p: np.ndarray, gd: np
     gd[EV_AXIAL] = -vz if mode[MB_AC] == 1 else vz
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def contact_event_scales_b(p: np.ndarray, scale: np.ndarray) -> None:
     """Clearances and the axial gap of model B's contact events; 0 for the others."""
     scale[:] = 0.0

@@ -36,20 +36,20 @@ from .layout import (
 )
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def flex_sizes(p: np.ndarray) -> tuple[int, int, int]:
     """(n, index of q in the state, index of the block in the parameters)."""
     return int(p[PB_FLEX_N]), int(p[PB_FLEX_Y]), int(p[PB_FLEX_P])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def flex_point(y: np.ndarray, p: np.ndarray, k: int) -> tuple[float, float, float, float]:
     """Station k's journal point (x, y, ẋ, ẏ): the reduced coordinates 2k, 2k + 1."""
     n, fy, _ = flex_sizes(p)
     return y[fy + 2 * k], y[fy + 2 * k + 1], y[fy + n + 2 * k], y[fy + n + 2 * k + 1]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def flex_mobility(p: np.ndarray, k: int, j: int, tkx: float, tky: float, tjx: float,
                   tjy: float) -> float:
     """t_kᵀ W_kj t_j: the acceleration of station k's point along t_k per unit force at
@@ -63,7 +63,7 @@ def flex_mobility(p: np.ndarray, k: int, j: int, tkx: float, tky: float, tjx: fl
     return tkx * (w_xx * tjx + w_xy * tjy) + tky * (w_yx * tjx + w_yy * tjy)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def flex_forces(y: np.ndarray, p: np.ndarray, spin_angle: float, spin: float,
                 f0x: float, f0y: float, f1x: float, f1y: float, work: np.ndarray,
                 w_f: int) -> None:
@@ -89,7 +89,7 @@ def flex_forces(y: np.ndarray, p: np.ndarray, spin_angle: float, spin: float,
     work[w_f + 3] += f1y
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def amb_plane_force(j: int, wx: float, wy: float, vx: float, vy: float, e: float,
                     y: np.ndarray, p: np.ndarray) -> tuple[float, float]:
     """Radial AMB plane j's force (g_x, g_y) at its displacement (wx, wy) moving at (vx, vy),
@@ -104,7 +104,7 @@ def amb_plane_force(j: int, wx: float, wy: float, vx: float, vy: float, e: float
     return amb_force(wx, vx, k, c, bx, kpm, ex), amb_force(wy, vy, k, c, by, kpm, ey)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def flex_amb_forces(t: float, y: np.ndarray, p: np.ndarray, work: np.ndarray, w_f: int
                     ) -> tuple[float, float, float, float, float]:
     """The radial AMBs' forces on a flexible rotor (model.md Eq. 2.3a at each plane's node,
@@ -139,7 +139,7 @@ def flex_amb_forces(t: float, y: np.ndarray, p: np.ndarray, work: np.ndarray, w_
     return power, q0x, q0y, q1x, q1y
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def flex_accelerate(p: np.ndarray, work: np.ndarray, w_f: int, w_a: int) -> None:
     """q̈ = M_r⁻¹ times the modal forces at ``work[w_f:]``, into ``work[w_a:]``."""
     n, _, fp = flex_sizes(p)
@@ -150,7 +150,7 @@ def flex_accelerate(p: np.ndarray, work: np.ndarray, w_f: int, w_a: int) -> None
         work[w_a + i] = acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def flex_equations(y: np.ndarray, p: np.ndarray, spin_angle: float, spin: float,
                    g0x: float, g0y: float, g1x: float, g1y: float, work: np.ndarray, w_a: int,
                    dy: np.ndarray) -> float:

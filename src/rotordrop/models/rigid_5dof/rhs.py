@@ -181,6 +181,7 @@ from .layout import (
 )
 
 
+# Not borrowed: on arrays (the run file's channels) it makes new ones.
 @njit(cache=True, error_model="numpy")
 def ab_offset(x0, y0, tilt_x, tilt_y, h: float):
     """The point at signed height h of a rigid rotor: (x0 + h ψy, y0 − h ψx) (model.md Eq. 1.1).
@@ -191,7 +192,7 @@ def ab_offset(x0, y0, tilt_x, tilt_y, h: float):
     return x0 + h * tilt_y, y0 - h * tilt_x
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
     """Position and velocity of the AB point at signed height h."""
     x, yy = ab_offset(y[B_X0], y[B_Y0], y[B_PX], y[B_PY], h)
@@ -199,7 +200,7 @@ def ab_point(y: np.ndarray, h: float) -> tuple[float, float, float, float]:
     return x, yy, vx, vy
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _journal_point(y: np.ndarray, p: np.ndarray, k: int, flex: bool
                    ) -> tuple[float, float, float, float]:
     if flex:  # a flexible rotor's station point (model flexible)
@@ -209,7 +210,7 @@ def _journal_point(y: np.ndarray, p: np.ndarray, k: int, flex: bool
     return x - y[B_SX_K[k]], yy - y[B_SY_K[k]], vx - y[B_SVX_K[k]], vy - y[B_SVY_K[k]]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def journal_in_bearing(y: np.ndarray, p: np.ndarray, k: int) -> tuple[float, float, float, float]:
     """Position and velocity of station k's journal point relative to its bearing's centre:
     the AB point less the support's displacement (0 at a rigidly mounted station)."""
@@ -230,7 +231,7 @@ W_FLEX_A = W_FLEX_F + MAX_FLEX_N
 assert W_FLEX_A + MAX_FLEX_N <= N_WORK, "model flexible's scratch exceeds N_WORK"
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _station_value(k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float,
                    ax_at: int, Om: float, flex: bool):
     """Station k's contact (the one station function of every model) at its AB point at signed
@@ -260,7 +261,7 @@ def _station_value(k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c:
 assert N_ST == 2  # _station_values lists the stations' calls
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float, ax_at: int,
                     Om: float, flex: bool):
     """Every station's values, ``sv[k][W_*]``."""
@@ -268,7 +269,7 @@ def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float,
             _station_value(1, y, mode, p, da_c, ax_at, Om, flex))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _support(k: int, y: np.ndarray, p: np.ndarray) -> tuple[float, float, float, float]:
     """The force of station k's support on its housing, and the housing's own weight per unit
     mass (gravity's lateral part); zeros where rigidly mounted."""
@@ -281,7 +282,7 @@ def _support(k: int, y: np.ndarray, p: np.ndarray) -> tuple[float, float, float,
 
 
 # Not inlined: called only in a case with AMBs, so that the paper's drop keeps a lean kernel.
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _amb_forces(t: float, y: np.ndarray, p: np.ndarray):
     """The AMBs' force on the rotor (F_x, F_y at G, the moments M_x, M_y, the thrust AMB's F_z),
     their power, and the PID integrators' rates (plane 0's x, y, plane 1's x, y), at t
@@ -311,7 +312,7 @@ def _amb_forces(t: float, y: np.ndarray, p: np.ndarray):
     return fx, fy, mx, my, fz, power + pz, q0x, q0y, q1x, q1y
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _thrust_amb(t: float, y: np.ndarray, p: np.ndarray) -> tuple[float, float]:
     """The thrust AMB's force F_z on the rotor and its power (0, 0 without one)."""
     if p[PB_AMB_KZ] > 0.0:
@@ -322,13 +323,13 @@ def _thrust_amb(t: float, y: np.ndarray, p: np.ndarray) -> tuple[float, float]:
     return 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _mobility(inv_m: float, Jd: float, h: float, g: float) -> float:
     """The lateral mobility of AB point h to a force at AB point g: 1/m + h g / J_d."""
     return inv_m + h * g / Jd
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def _station_heat(y, p, sv, lam, Te, Fz, Fz_el, Fzr, vz_rel, Om, bd_a, ax_at, dy) -> None:
     """Each station's heat into its thermal network (model.md §12.2): its rub's (cylinder
     friction, its share of the axial friction by normal force, the end face at the station
@@ -356,7 +357,7 @@ def _station_heat(y, p, sv, lam, Te, Fz, Fz_el, Fzr, vz_rel, Om, bd_a, ax_at, dy
                 dy[TH_Y_B_K[k] + i] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, borrowed=True, error_model="numpy")
 def evaluate_b(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray,
@@ -371,7 +372,7 @@ def evaluate_b(
         _evaluate(t, y, mode, p, dy, o, work, False)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _evaluate(
     t: float, y: np.ndarray, mode: np.ndarray, p: np.ndarray, dy: np.ndarray, o: np.ndarray,
     work: np.ndarray, flex: bool,
@@ -533,7 +534,7 @@ def _evaluate(
     for i in range(n_l):
         n_stuck += stuck[i]
     if n_stuck > 0.0:
-        solve_stick(A, b, stuck, lam, n_l)
+        solve_stick(work, w0, w0 + n_l * n_l, w0 + n_l * (n_l + 1), w0 + n_l * (n_l + 2), n_l)
     Te = lam[i_e]
     for k in range(N_ST):
         o[O_G_CYL_K[k]] = p[PB_MU_S_K[k]] * sv[k][W_FN] * (1.0 + hyst) - abs(lam[k])
