@@ -31,6 +31,8 @@ ROW_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("BH1", "Pa-1", "a bushing's sleeve compliance (1 - ν²)/E"),
     ("BH2", "Pa-1", "a bushing's bore compliance (1 - ν²)/E"),
     ("BPLIM", "Pa", "a bushing's validity pressure (Hertz p0 that ends its range)"),
+    ("AR0", "m", "radial distance of the unloaded row's groove curvature centres, S_G cos α_c"),
+    ("AA0", "m", "axial distance of the unloaded row's groove curvature centres, S_G sin α_c"),
 )
 
 ROW_SIZE = len(ROW_FIELDS)
@@ -38,4 +40,4 @@ ROW_SIZE = len(ROW_FIELDS)
 # Numba folds module-level integers into the kernels; a unit test checks them against ROW_FIELDS.
 R_SG, R_ALPHA0, R_KN, R_Z, R_EPS_MODE, R_DM, R_F0, R_NU = 0, 1, 2, 3, 4, 5, 6, 7
 R_FZ, R_FY, R_C0, R_X0, R_Y0, R_P1_MODE, R_Q_LIMIT, R_SG_LIMIT = 8, 9, 10, 11, 12, 13, 14, 15
-R_KIND, R_PD, R_BL, R_BH1, R_BH2, R_BPLIM = 16, 17, 18, 19, 20, 21
+R_KIND, R_PD, R_BL, R_BH1, R_BH2, R_BPLIM, R_AR0, R_AA0 = 16, 17, 18, 19, 20, 21, 22, 23

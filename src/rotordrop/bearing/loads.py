@@ -14,19 +14,28 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import njit
-from .layout import R_ALPHA0, R_EPS_MODE, R_KN, R_SG, R_Z
+from .layout import R_AA0, R_ALPHA0, R_AR0, R_EPS_MODE, R_KN, R_SG, R_Z
 from .sjovall import sjovall_from_u
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def groove_centre_offsets(dr: float, da: float, SG: float, alpha0: float) -> tuple[float, float]:
+def free_groove_offsets(SG: float, alpha0: float) -> tuple[float, float]:
+    """(S_G cos α_c, S_G sin α_c): the radial and axial distance of the groove curvature centres
+    of the unloaded row (model.md Eq. 4.6 at δ = 0). A row's kernel block holds them
+    (``R_AR0``, ``R_AA0``), so that the right-hand side takes no cosine of a constant."""
+    return SG * np.cos(alpha0), SG * np.sin(alpha0)
+
+
+@njit(cache=True, borrowed=True, error_model="numpy")
+def groove_centre_offsets(dr: float, da: float, Ar0: float, Aa0: float) -> tuple[float, float]:
     """Radial and axial distance of the groove curvature centres at the most loaded ball.
 
-    A_r = S_G cos α_c + δ_r,  A_a = S_G sin α_c + δ_a (model.md Eq. 4.6 at ψ = 0), with A_a
-    clipped at zero: the ball cannot pass through the groove bottom (model.md §4.7).
+    A_r = S_G cos α_c + δ_r,  A_a = S_G sin α_c + δ_a (model.md Eq. 4.6 at ψ = 0; ``Ar0``,
+    ``Aa0`` from :func:`free_groove_offsets`), with A_a clipped at zero: the ball cannot pass
+    through the groove bottom (model.md §4.7).
     """
-    Ar = SG * np.cos(alpha0) + dr
-    Aa = SG * np.sin(alpha0) + da
+    Ar = Ar0 + dr
+    Aa = Aa0 + da
     if Aa < 0.0:
         Aa = 0.0
     return Ar, Aa
@@ -35,26 +44,29 @@ def groove_centre_offsets(dr: float, da: float, SG: float, alpha0: float) -> tup
 @njit(cache=True, borrowed=True, error_model="numpy")
 def loaded_contact_angle(dr: float, da: float, SG: float, alpha0: float) -> float:
     """α'_c = atan2(S_G sin α_c + δ_a, S_G cos α_c + δ_r) (model.md Eq. 4.7)."""
-    Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
+    Ar0, Aa0 = free_groove_offsets(SG, alpha0)
+    Ar, Aa = groove_centre_offsets(dr, da, Ar0, Aa0)
     return np.arctan2(Aa, Ar)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
 def max_ball_deflection(dr: float, da: float, SG: float, alpha0: float) -> float:
     """δ_max = √(A_r² + A_a²) − S_G of the most loaded ball (model.md Eq. 4.7)."""
-    Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
+    Ar0, Aa0 = free_groove_offsets(SG, alpha0)
+    Ar, Aa = groove_centre_offsets(dr, da, Ar0, Aa0)
     return np.sqrt(Ar * Ar + Aa * Aa) - SG
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def load_distribution_u(dr: float, da: float, SG: float, alpha0: float, mode: float,
+def load_distribution_u(dr: float, da: float, SG: float, Ar0: float, Aa0: float, mode: float,
                         dAr: float = 0.0, dAa: float = 0.0, dSG: float = 0.0) -> float:
     """u = ε/(1+ε) of the load-distribution factor, 0 when the row carries nothing.
 
     mode 0: classical ε = ½(1 + δ_a tan α'_c / δ_r) (model.md Eq. 4.9; Okamoto Eq. 10-3).
     mode 1: ε = δ_max/(δ_max − δ(π)) with δ(π) from the exact geometry (model.md §4.4, the
     better-conditioned alternative; NSK CAT E728g §5 defines ε this way for ε ≥ 1).
-    Working in u avoids the ε → ∞ of a pure axial deflection.
+    Working in u avoids the ε → ∞ of a pure axial deflection. ``Ar0``, ``Aa0``: the free
+    offsets (:func:`free_groove_offsets`).
 
     ``dAr``, ``dAa``, ``dSG``: a thermal growth of the row (model.md §12.4): the groove
     curvature centres' radial and axial distance grown by dAr, dAa and their free distance S_G
@@ -62,7 +74,7 @@ def load_distribution_u(dr: float, da: float, SG: float, alpha0: float, mode: fl
     − dSG, is a uniform part of every ball's deflection, as δ_a sin α'_c is; 0 leaves u exactly
     what it was.
     """
-    Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
+    Ar, Aa = groove_centre_offsets(dr, da, Ar0, Aa0)
     Ar += dAr
     Aa += dAa
     if Aa < 0.0:
@@ -76,7 +88,7 @@ def load_distribution_u(dr: float, da: float, SG: float, alpha0: float, mode: fl
             return 0.0
         return num / (num + 2.0 * dr)
     dmax = np.sqrt(Ar * Ar + Aa * Aa) - SG - dSG
-    Ar_pi = SG * np.cos(alpha0) - dr + dAr
+    Ar_pi = Ar0 - dr + dAr
     dpi = np.sqrt(Ar_pi * Ar_pi + Aa * Aa) - SG - dSG
     den = 2.0 * dmax - dpi
     if dmax <= 0.0 or den <= 0.0:
@@ -98,8 +110,9 @@ def row_forces_sjovall(dr: float, da: float, p: np.ndarray, off: int, dAr: float
     if dr < 0.0:
         dr = 0.0
     SG = p[off + R_SG]
-    alpha0 = p[off + R_ALPHA0]
-    Ar, Aa = groove_centre_offsets(dr, da, SG, alpha0)
+    Ar0 = p[off + R_AR0]
+    Aa0 = p[off + R_AA0]
+    Ar, Aa = groove_centre_offsets(dr, da, Ar0, Aa0)
     Ar += dAr
     Aa += dAa
     if Aa < 0.0:
@@ -108,7 +121,7 @@ def row_forces_sjovall(dr: float, da: float, p: np.ndarray, off: int, dAr: float
     dmax = A - SG - dSG
     if dmax <= 0.0:
         return 0.0, 0.0, 0.0
-    u = load_distribution_u(dr, da, SG, alpha0, p[off + R_EPS_MODE], dAr, dAa, dSG)
+    u = load_distribution_u(dr, da, SG, Ar0, Aa0, p[off + R_EPS_MODE], dAr, dAa, dSG)
     if u <= 0.0:
         return 0.0, 0.0, 0.0
     jr, ja = sjovall_from_u(u)

@@ -15,7 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from . import hertz
 from .layout import (
+    R_AA0,
     R_ALPHA0,
+    R_AR0,
     R_C0,
     R_DM,
     R_EPS_MODE,
@@ -258,6 +260,7 @@ class BallBearing(CatalogueOrISO, BaseModel):
         p[R_P1_MODE] = 0.0 if self.bearing_type == "angular_contact" else 1.0
         p[R_Q_LIMIT] = self.validity_ball_load_N
         p[R_SG_LIMIT] = self.total_curvature_m
+        p[R_AR0], p[R_AA0] = _loads().free_groove_offsets(p[R_SG], p[R_ALPHA0])
         p.flags.writeable = False
         return p
 
