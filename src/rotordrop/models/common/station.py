@@ -72,7 +72,7 @@ def station(
     ring_stuck: bool, active: bool, da_c: float, carries_axial: bool, journal_radius: float,
     ring_radius: float, clearance: float, c_d: float, ctf: float, breakaway: float, pair: bool,
     p: np.ndarray, row: int, dAr: float = 0.0, dAa: float = 0.0, dSG: float = 0.0,
-):
+) -> tuple[float, ...]:
     """The station's contact at the journal point (x, y) moving at (vx, vy).
 
     ``da_c``: the axial deflection of the end face (clipped at 0), taken by this station's

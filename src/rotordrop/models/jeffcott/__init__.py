@@ -18,7 +18,7 @@ MODEL_STATS0 = (0.0, -1.0, -1.0)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def _apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats):
+def _apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats) -> None:
     K.apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, ST_ONSETS,
                   ST_FIRST_CONTACT)
 

@@ -35,7 +35,7 @@ N_EVENT = 2
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def rhs(t, y, mode, p, dy, o, work):
+def rhs(t, y, mode, p, dy, o, work) -> None:
     """m ẍ + c ẋ + k x = F_unbalance + F_ring (+ gravity along −y)."""
     r, nx, ny, rdot, r_adot = polar_kinematics(y[S_X], y[S_Y], y[S_VX], y[S_VY])
     dv = sliding_velocity(r_adot, p[P_R], p[P_OMEGA], 0.0, 0.0)
@@ -65,33 +65,33 @@ def rhs(t, y, mode, p, dy, o, work):
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def events(y, mode, p, o, g):
+def events(y, mode, p, o, g) -> None:
     dr = o[O_R] - p[P_CLEAR]
     g[EV_CONTACT] = dr if mode[MD_CONTACT] == 1 else -dr
     g[EV_SLIP] = mode[MD_SLIP] * o[O_DV] if mode[MD_CONTACT] == 1 else 1.0
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def event_rates(y, mode, p, gd):
+def event_rates(y, mode, p, gd) -> None:
     gd[:] = 0.0
     rdot = polar_kinematics(y[S_X], y[S_Y], y[S_VX], y[S_VY])[3]
     gd[EV_CONTACT] = rdot if mode[MD_CONTACT] == 1 else -rdot
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def event_scales(p, scale):
+def event_scales(p, scale) -> None:
     scale[:] = 0.0
     scale[EV_CONTACT] = p[P_CLEAR]
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def _slip_direction(y, p):
+def _slip_direction(y, p) -> int:
     r_adot = polar_kinematics(y[S_X], y[S_Y], y[S_VX], y[S_VY])[4]
     return 1 if sliding_velocity(r_adot, p[P_R], p[P_OMEGA], 0.0, 0.0) >= 0.0 else -1
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_onsets, st_first):
+def apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_onsets, st_first) -> None:
     if ev == EV_CONTACT:
         mode[MD_CONTACT] = 1 - mode[MD_CONTACT]
         if mode[MD_CONTACT] == 1:
@@ -105,7 +105,7 @@ def apply_event(ev, t, y, mode, p, dy, o, work, stick_velocity, stats, st_onsets
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def turn_slip(ev, t, y, mode, p, dy, o, work, stick_velocity):
+def turn_slip(ev, t, y, mode, p, dy, o, work, stick_velocity) -> bool:
     if ev != EV_SLIP or mode[MD_CONTACT] == 0:
         return False
     s = _slip_direction(y, p)
@@ -116,5 +116,5 @@ def turn_slip(ev, t, y, mode, p, dy, o, work, stick_velocity):
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def settle(t, y, mode, p, dy, o, work):
+def settle(t, y, mode, p, dy, o, work) -> None:
     mode[MD_SLIP] = _slip_direction(y, p)

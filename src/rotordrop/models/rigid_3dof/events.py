@@ -99,7 +99,9 @@ IF_CYL, IF_FACE, IF_RING, IF_AX = range(N_IFACE)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
+def interface(
+    i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
+) -> tuple[int, float, float, float, bool]:
     """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``."""
     if i == IF_CYL:
         return MD_CYL, o[O_G_CYL], o[O_FF], o[O_DV], mode[MD_RC] == 1 and o[O_FN] > 0.0

@@ -85,7 +85,9 @@ def _any_radial_contact(mode: np.ndarray, p: np.ndarray) -> bool:
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
-def interface(i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray):
+def interface(
+    i: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, o: np.ndarray
+) -> tuple[int, float, float, float, bool]:
     """(mode slot, stick margin, stick force, slip velocity, active) of interface ``i``
     (common.hybrid's hook)."""
     if i < N_ST:

@@ -233,7 +233,7 @@ assert W_FLEX_A + MAX_FLEX_N <= N_WORK, "model flexible's scratch exceeds N_WORK
 
 @njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _station_value(k: int, y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float,
-                   ax_at: int, Om: float, flex: bool):
+                   ax_at: int, Om: float, flex: bool) -> tuple[float, ...]:
     """Station k's contact (the one station function of every model) at its AB point at signed
     height h_k, active unless it is a lower AB switched off: its values at the ``W_*`` places
     of a tuple. Inlined, so that k is a constant in each station's copy."""
@@ -263,7 +263,7 @@ assert N_ST == 2  # _station_values lists the stations' calls
 
 @njit(cache=True, borrowed=True, error_model="numpy", inline="always")
 def _station_values(y: np.ndarray, mode: np.ndarray, p: np.ndarray, da_c: float, ax_at: int,
-                    Om: float, flex: bool):
+                    Om: float, flex: bool) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Every station's values, ``sv[k][W_*]``."""
     return (_station_value(0, y, mode, p, da_c, ax_at, Om, flex),
             _station_value(1, y, mode, p, da_c, ax_at, Om, flex))
@@ -283,7 +283,7 @@ def _support(k: int, y: np.ndarray, p: np.ndarray) -> tuple[float, float, float,
 
 # Not inlined: called only in a case with AMBs, so that the paper's drop keeps a lean kernel.
 @njit(cache=True, borrowed=True, error_model="numpy")
-def _amb_forces(t: float, y: np.ndarray, p: np.ndarray):
+def _amb_forces(t: float, y: np.ndarray, p: np.ndarray) -> tuple[float, ...]:
     """The AMBs' force on the rotor (F_x, F_y at G, the moments M_x, M_y, the thrust AMB's F_z),
     their power, and the PID integrators' rates (plane 0's x, y, plane 1's x, y), at t
     (model.md Eq. 2.3a)."""
