@@ -66,7 +66,7 @@ def test_a_borrowed_function_cannot_make_an_array():
         return np.zeros(n).sum()
 
     # Numba's refusal: while typing the array's constructor, or else while lowering it
-    with pytest.raises(Exception, match="Only accept returning of array passed|NRT required"):
+    with pytest.raises(Exception, match=r"Only accept returning of array passed|NRT required"):
         makes(3)
 
 
