@@ -42,6 +42,41 @@ def test_rainflow_counts_the_astm_example():
     assert (8.0, 1.0) in means and (4.0, 1.0) in means  # the full cycles -4→4 and -1→3
 
 
+def _reference_rainflow(series):
+    """ASTM E1049-85 §5.4.4 on a whole series, plainly: its reversals, then the stack."""
+    x = [v for i, v in enumerate(series) if i == 0 or v != series[i - 1]]
+    rev = [x[0]] + [x[i] for i in range(1, len(x) - 1)
+                    if (x[i] - x[i - 1]) * (x[i + 1] - x[i]) < 0] + ([x[-1]] if len(x) > 1 else [])
+    stack, out = [], []
+    for v in rev:
+        stack.append(v)
+        while len(stack) >= 3:
+            a, b = abs(stack[-1] - stack[-2]), abs(stack[-2] - stack[-3])
+            if a < b:
+                break
+            if len(stack) == 3:
+                out.append((b, 0.5 * (stack[-2] + stack[-3]), 0.5))
+                stack.pop(0)
+            else:
+                out.append((b, 0.5 * (stack[-2] + stack[-3]), 1.0))
+                stack[-3:] = [stack[-1]]
+    out += [(abs(b - a), 0.5 * (a + b), 0.5) for a, b in zip(stack, stack[1:])]
+    return out
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_rainflow_matches_a_plain_count_of_random_series_fed_in_any_pieces(seed):
+    rng = np.random.default_rng(seed)
+    series = np.round(np.cumsum(rng.normal(size=int(rng.integers(2, 3000)))), 1)
+    series[rng.integers(0, series.size, series.size // 10)] = 0.0  # plateaus and repeats
+    ref = sorted(_reference_rainflow(list(series)))
+    flow = Rainflow()
+    for part in np.array_split(series, int(rng.integers(1, 60))):
+        flow.add(part)
+    got = sorted(map(tuple, flow.finish().tolist()))
+    assert len(got) == len(ref) and np.allclose(got, ref, rtol=0, atol=1e-12)
+
+
 @pytest.mark.parametrize("preset", ["sun2021", "sun2021_calibrated"])
 def test_the_rating_ball_load_makes_a_steady_load_iso_281s(preset):
     """Q_C is the largest ball load at the station's rated C (a duplex pair's, here), so a

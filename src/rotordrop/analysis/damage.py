@@ -9,88 +9,114 @@ certified life.
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import Any
 
 import numpy as np
+
+from .._jit import njit
 
 # The rating life: 90 % of bearings survive 10⁶ revolutions at the load C (ISO 281:2007).
 RATING_REVOLUTIONS = 1e6
 LIFE_EXPONENT = 3.0  # ball bearings: L ∝ (C/P)³ (ISO 281; Lundberg & Palmgren 1947)
 
 
+@njit(cache=True, error_model="numpy", borrowed=True)
+def _count_reversals(points: np.ndarray, dirs: np.ndarray, stack: np.ndarray, n: int,
+                     direction: float, cycles: np.ndarray, n_cycles: int) -> tuple[int, float, int]:
+    """Push the reversals ``points`` (each with the direction of the run it ends) on the stack
+    and count the cycles they close (ASTM E1049-85 §5.4.4): the stack is ``stack[:n]``, the
+    running direction ``direction``; cycles go to ``cycles[n_cycles:]`` as (range, mean,
+    count). Returns the new (n, direction, n_cycles)."""
+    for k in range(points.size):
+        if direction != 0.0 and dirs[k] == direction:
+            stack[n - 1] = points[k]  # the running reversal moves on
+        else:
+            stack[n] = points[k]
+            n += 1
+        direction = dirs[k]
+        while n >= 3:
+            x = abs(stack[n - 1] - stack[n - 2])
+            y = abs(stack[n - 2] - stack[n - 3])
+            if x < y:
+                break
+            cycles[n_cycles, 0] = y
+            cycles[n_cycles, 1] = 0.5 * (stack[n - 2] + stack[n - 3])
+            if n == 3:  # Y contains the start: a half cycle, the start goes
+                cycles[n_cycles, 2] = 0.5
+                stack[0] = stack[1]
+                stack[1] = stack[2]
+                n = 2
+            else:
+                cycles[n_cycles, 2] = 1.0
+                stack[n - 3] = stack[n - 1]
+                n -= 2
+            n_cycles += 1
+    return n, direction, n_cycles
+
+
 class Rainflow:
     """ASTM E1049-85 §5.4.4 rainflow counting, fed a series piece by piece (its unresolved
-    reversals are kept on a stack, its counted cycles in a list). ``cycles`` holds (range, mean,
+    reversals are kept on a stack). ``finish`` gives the counted cycles as rows (range, mean,
     count): count 1 for a full cycle, 0.5 for a half cycle (those that contain the start, and
-    the residue when ``finish`` is called)."""
+    the residue's)."""
 
     def __init__(self) -> None:
-        self.stack: list[float] = []
-        self.cycles: list[tuple[float, float, float]] = []
+        self._stack = np.empty(16)
+        self._n = 0
+        self._parts: list[np.ndarray] = []
         self._last: float | None = None
         self._dir = 0.0
 
+    @property
+    def stack(self) -> list[float]:
+        """The unresolved reversals, oldest first."""
+        return self._stack[: self._n].tolist()
+
     def add(self, values: np.ndarray) -> None:
         """Feed the next samples: their reversals are found with numpy (a run's samples are
-        many, its reversals few), then counted on the stack."""
+        many, its reversals few), then counted on the stack (compiled)."""
         v = np.asarray(values, dtype=float)
         if v.size == 0:
             return
         if self._last is None:
             self._last = float(v[0])
-            self._push(float(v[0]))
+            self._stack[0] = float(v[0])
+            self._n = 1
         x = np.r_[self._last, v]
         d = np.diff(x)
         keep = d != 0.0
+        self._last = float(v[-1])
         if not np.any(keep):
             return
         pts, sgn = x[1:][keep], np.sign(d[keep])
         # the last point of each run of one direction: a reversal (the final one provisional)
         ends = np.r_[sgn[1:] != sgn[:-1], True]
         starts = np.r_[True, sgn[1:] != sgn[:-1]]
-        for p_end, s_start in zip(pts[ends], sgn[starts], strict=True):
-            if self._dir != 0.0 and s_start == self._dir:
-                self.stack[-1] = float(p_end)  # the running reversal moves on
-            else:
-                self._dir = float(s_start)
-                self._push(float(p_end))
-            self._count()
-            self._dir = float(s_start)
-        self._last = float(v[-1])
+        points = np.ascontiguousarray(pts[ends])
+        dirs = np.ascontiguousarray(sgn[starts])
+        if self._stack.size < self._n + points.size + 1:
+            grown = np.empty(2 * (self._n + points.size + 1))
+            grown[: self._n] = self._stack[: self._n]
+            self._stack = grown
+        # each cycle counted takes at least one reversal off the stack
+        cycles = np.empty((self._n + points.size, 3))
+        self._n, self._dir, k = _count_reversals(points, dirs, self._stack, self._n, self._dir,
+                                                 cycles, 0)
+        self._parts.append(cycles[:k])
 
-    def _push(self, v: float) -> None:
-        self.stack.append(v)
-
-    def _count(self) -> None:
-        s = self.stack
-        while len(s) >= 3:
-            x = abs(s[-1] - s[-2])
-            y = abs(s[-2] - s[-3])
-            if x < y:
-                return
-            if len(s) == 3:  # Y contains the start: a half cycle, the start goes
-                self.cycles.append((y, 0.5 * (s[-2] + s[-3]), 0.5))
-                s.pop(0)
-            else:
-                self.cycles.append((y, 0.5 * (s[-2] + s[-3]), 1.0))
-                last = s.pop()
-                s.pop()
-                s.pop()
-                s.append(last)
-
-    def finish(self) -> list[tuple[float, float, float]]:
-        """The cycles, with the residue's ranges as half cycles."""
-        s = self.stack
-        for a, b in itertools.pairwise(s):
-            self.cycles.append((abs(b - a), 0.5 * (a + b), 0.5))
-        self.stack = []
-        return self.cycles
+    def finish(self) -> np.ndarray:
+        """The cycles (rows of range, mean, count), with the residue's ranges as half
+        cycles."""
+        s = self._stack[: self._n]
+        residue = np.column_stack([np.abs(np.diff(s)), 0.5 * (s[1:] + s[:-1]),
+                                   np.full(max(s.size - 1, 0), 0.5)])
+        self._n = 0
+        return np.concatenate([*self._parts, residue.reshape(-1, 3)])
 
 
-def rainflow(values) -> list[tuple[float, float, float]]:
-    """(range, mean, count) of a whole series (``Rainflow`` in one piece)."""
+def rainflow(values) -> np.ndarray:
+    """(range, mean, count) rows of a whole series (``Rainflow`` in one piece)."""
     r = Rainflow()
     r.add(np.asarray(values, dtype=float))
     return r.finish()
@@ -120,7 +146,7 @@ def life_exponent(row) -> float:
     return float(getattr(row, "life_exponent", LIFE_EXPONENT))
 
 
-def drop_damage(cycles: list[tuple[float, float, float]], rolling_revs_weighted: float,
+def drop_damage(cycles: np.ndarray | list, rolling_revs_weighted: float,
                 row, qc: float, contact_peaks=()) -> dict[str, Any]:
     """The share of the rating life a drop consumes (Palmgren–Miner), in two parts:
 
@@ -134,7 +160,8 @@ def drop_damage(cycles: list[tuple[float, float, float]], rolling_revs_weighted:
       rate too low to resolve the impacts loses their valleys, the log does not.
     """
     p = life_exponent(row)
-    impact = sum(n * ((mean + 0.5 * rng) / qc) ** p for rng, mean, n in cycles)
+    c = np.asarray(cycles, dtype=float).reshape(-1, 3)
+    impact = float(np.sum(c[:, 2] * ((c[:, 1] + 0.5 * c[:, 0]) / qc) ** p))
     logged = float(sum((q / qc) ** p for q in contact_peaks if q > 0.0))
     impact = max(impact, logged)
     d_impact = impact / (RATING_REVOLUTIONS * race_point_cycles_per_revolution(row))
@@ -142,5 +169,5 @@ def drop_damage(cycles: list[tuple[float, float, float]], rolling_revs_weighted:
     d = d_impact + d_roll
     return {"damage_rolling": d_roll, "damage_impacts": d_impact, "damage_per_drop": d,
             "allowable_drops": (1.0 / d) if d > 0.0 else math.inf,
-            "n_load_cycles": float(sum(n for _, _, n in cycles)),
+            "n_load_cycles": float(c[:, 2].sum()),
             "rating_ball_load_N": qc}

@@ -448,14 +448,19 @@ def read(ds: xr.Dataset, name: str, i0: int = 0, i1: int | None = None,
     if name == "time" and "time" in ds.indexes:  # held in memory by xarray anyway
         return np.asarray(ds.indexes["time"][i0:i1])
     var = ds.variables[name]
+    # A variable held in memory (a run without a file) is sliced as numpy: xarray's indexing
+    # of a Variable costs tens of µs a call, most of a short run's analysis. A file's variable
+    # is read through xarray, only the samples asked for.
+    data = getattr(var, "_data", None)
+    arr = data if isinstance(data, np.ndarray) and data.ndim == len(var.dims) else var
     if "station" in var.dims and station is not None:
-        return np.asarray(var[i0:i1, station].values)
+        return np.asarray(arr[i0:i1, station] if arr is data else var[i0:i1, station].values)
     if station and name in STATION_VARIABLES:
         # A dataset from before the station dimension (with_station_dimension reads those):
         # reading its first station's values for another would be silently wrong.
         raise ValueError(f"{name!r} has no station dimension: station {station} cannot be read "
                          "(a run file's dataset from before it: load it with load_result)")
-    return np.asarray(var[i0:i1].values)
+    return np.asarray(arr[i0:i1] if arr is data else var[i0:i1].values)
 
 
 def blocks(ds: xr.Dataset, names, *, i0: int = 0, i1: int | None = None,
