@@ -75,7 +75,7 @@ def main() -> None:
     print(f"| backward / drops | {b['backward']}/{b['n']} | {t['backward']}/{t['n']} | |")
     eff = (t["wall"] / n_cores) / pool["wall"]
     print(f"| local pool, {n_cores} workers [s] | | {pool['wall']:.2f} | efficiency {eff:.0%} |")
-    for tag, r in (("baseline", b), ("this checkout", t)):
+    for tag in ("baseline", "this checkout"):
         # the pool's measured efficiency applied to both (the baseline's pool is not run)
         proj = 10_000 / (rate[tag] * n_cores * eff) / 60.0
         print(f"| 10 000 drops on {n_cores} cores, projected [min] ({tag}) | | {proj:.1f} | |")

@@ -4,6 +4,7 @@ one piece."""
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 
 import numpy as np
@@ -60,7 +61,7 @@ def _reference_rainflow(series):
             else:
                 out.append((b, 0.5 * (stack[-2] + stack[-3]), 1.0))
                 stack[-3:] = [stack[-1]]
-    out += [(abs(b - a), 0.5 * (a + b), 0.5) for a, b in zip(stack, stack[1:])]
+    out += [(abs(b - a), 0.5 * (a + b), 0.5) for a, b in itertools.pairwise(stack)]
     return out
 
 
