@@ -69,12 +69,27 @@ def rk_step(
     n = y.size
     copy_into(K[0], f)
     for s in range(1, 7):
+        # The stage's coefficients, once per stage (the entries from the s-th on are 0).
+        a0 = DP_A[s, 0]
+        a1 = DP_A[s, 1]
+        a2 = DP_A[s, 2]
+        a3 = DP_A[s, 3]
+        a4 = DP_A[s, 4]
+        a5 = DP_A[s, 5]
         for i in range(n):
             acc = 0.0
-            for j in range(s):
-                a = DP_A[s, j]
-                if a != 0.0:
-                    acc += a * K[j, i]
+            if a0 != 0.0:
+                acc += a0 * K[0, i]
+            if a1 != 0.0:
+                acc += a1 * K[1, i]
+            if a2 != 0.0:
+                acc += a2 * K[2, i]
+            if a3 != 0.0:
+                acc += a3 * K[3, i]
+            if a4 != 0.0:
+                acc += a4 * K[4, i]
+            if a5 != 0.0:
+                acc += a5 * K[5, i]
             ytmp[i] = y[i] + h * acc
         if s == 6:
             copy_into(ynew, ytmp)
