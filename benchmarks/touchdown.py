@@ -54,8 +54,11 @@ def main() -> None:
     bwd = base.with_overrides({"auxiliary_bearing.friction_torque_coefficient": 2.0})
     simulate(fwd.with_overrides({"stop.t_end_s": 0.01}))  # warm the compiled code
 
-    tracemalloc.start()
     t_fwd, r_fwd = _best(lambda: simulate(fwd), repeat=3)
+    # The memory in a run of its own: tracing every allocation slows the Python side of a run
+    # by half (0.67 s against 0.44 s for the 20 s run), so it is not the timed one.
+    tracemalloc.start()
+    simulate(fwd)
     peak_py = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     t_bwd, r_bwd = _best(lambda: simulate(bwd), repeat=3)
@@ -63,9 +66,10 @@ def main() -> None:
     # RHS cost in steady forward whirl (contact, cylinder slip, face stick, ring slipping).
     cfg = fwd
     p = pack_parameters(cfg)
-    y = np.array(r_fwd.dataset.isel(time=-1)[[f[0] for f in L.STATE_FIELDS]].to_array().values)
-    mode = np.array(r_fwd.dataset.isel(time=-1)[[f[0] for f in L.MODE_FIELDS]].to_array().values,
-                    dtype=np.int64)
+    # (one value each: model A's station variables have a station dimension of one)
+    end = r_fwd.dataset.isel(time=-1)
+    y = np.array(end[[f[0] for f in L.STATE_FIELDS]].to_array().values).ravel()
+    mode = np.array(end[[f[0] for f in L.MODE_FIELDS]].to_array().values, dtype=np.int64).ravel()
     _rhs_loop(10, y.copy(), mode, p)
     n = 2_000_000
     t_rhs, _ = _best(lambda: _rhs_loop(n, y.copy(), mode, p))

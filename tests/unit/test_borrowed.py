@@ -34,7 +34,7 @@ def _borrowed_dispatchers() -> list[CPUDispatcher]:
     out = []
     for path in Path(ROOT).rglob("*.py"):
         rel = path.relative_to(ROOT).with_suffix("")
-        if rel.parts[0] not in _jit.COMPILED_PACKAGES:
+        if rel.parts[0] not in (*_jit.COMPILED_PACKAGES, "analysis"):
             continue
         name = ".".join(("rotordrop", *(rel.parts[:-1] if rel.name == "__init__" else rel.parts)))
         for obj in vars(importlib.import_module(name)).values():
@@ -56,8 +56,9 @@ def test_the_check_finds_a_borrowed_function_that_returns_an_array():
         return a
 
     leaks(np.zeros(3))
-    assert _array_returning([leaks]) and not _array_returning([_jit.njit(borrowed=True)(
-        lambda a: a[0])])
+    first = _jit.njit(borrowed=True)(lambda a: a[0])
+    first(np.zeros(3))
+    assert _array_returning([leaks]) and not _array_returning([first])
 
 
 def test_a_borrowed_function_cannot_make_an_array():
@@ -91,16 +92,40 @@ def test_every_borrowed_function_says_it_returns_no_array():
     assert bad == []
 
 
-def test_no_borrowed_kernel_returns_an_array():
-    """Over every signature compiled by a run of each model (the integrator's own, the
-    right-hand sides and the functions the drivers call directly)."""
-    import rotordrop as rd
+COLD_RUN = r"""
+import json
+from rotordrop.models.jeffcott import parameters, simulate
+from rotordrop.analysis.damage import rainflow
+simulate(parameters(mass_kg=10.0, stiffness_N_m=1e5, damping_N_s_m=400.0, unbalance_kg_m=1e-4,
+                    spin_speed_rad_s=150.0, clearance_m=1e-4, contact_stiffness_N_m=1e8,
+                    contact_damping_s=1e-5, friction_coefficient=0.1, journal_radius_m=0.02),
+         0.2)
+rainflow([0.0, 1.0, -1.0, 2.0])
+import test_borrowed as tb
+borrowed = tb._borrowed_dispatchers()
+print(json.dumps({"compiled": sorted({d.py_func.__qualname__ for d in borrowed
+                                      if d.nopython_signatures}),
+                  "returning": tb._array_returning(borrowed)}))
+"""
 
-    for preset in ("sun2021", "sun2021_b"):
-        rd.simulate(rd.load_preset(preset).with_overrides({"stop.t_end_s": 0.002}))
-    borrowed = _borrowed_dispatchers()
-    names = {d.py_func.__qualname__ for d in borrowed}
-    # the hot path is borrowed: the loop, a step, both models' right-hand sides, a bearing row
-    assert {"_advance", "rk_step", "evaluate", "evaluate_b", "row_forces_sjovall"} <= names
-    assert sum(len(d.nopython_signatures) for d in borrowed) >= 4
-    assert _array_returning(borrowed) == []
+
+def test_no_borrowed_kernel_returns_an_array(tmp_path):
+    """Over every signature compiled by a run of the worked-example model and a rainflow count
+    from an empty cache (in a fresh process: a kernel loaded from the cache brings none of its
+    callees' signatures): the integrator's loop, its step, events, output and peaks."""
+    import json
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+           "PYTHONPATH": os.pathsep.join([str(Path(__file__).parent),
+                                          os.environ.get("PYTHONPATH", "")])}
+    out = subprocess.run([sys.executable, "-c", COLD_RUN], env=env, capture_output=True,
+                         text=True, check=True, timeout=600)
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    assert {"_advance", "rk_step", "dense_state", "locate_event", "locate_peaks", "log_contacts",
+            "_count_reversals"} <= set(res["compiled"])
+    assert len(res["compiled"]) > 20
+    assert res["returning"] == []

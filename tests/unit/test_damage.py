@@ -78,6 +78,31 @@ def test_rainflow_matches_a_plain_count_of_random_series_fed_in_any_pieces(seed)
     assert len(got) == len(ref) and np.allclose(got, ref, rtol=0, atol=1e-12)
 
 
+def test_rainflow_stays_inside_its_arrays(monkeypatch):
+    """The compiled count checks no bounds: its Python body on numpy arrays does, and raises on
+    a write past the stack's or the cycles' end (random series, pieces of any length)."""
+    from rotordrop.analysis import damage
+
+    monkeypatch.setattr(damage, "_count_reversals", damage._count_reversals.py_func)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        series = np.cumsum(rng.normal(size=int(rng.integers(2, 400))))
+        flow = Rainflow()
+        for part in np.array_split(series, int(rng.integers(1, 40))):
+            flow.add(part)
+        got, ref = sorted(map(tuple, flow.finish().tolist())), sorted(_reference_rainflow(list(series)))
+        assert len(got) == len(ref) and np.allclose(got, ref, rtol=0, atol=1e-12)
+
+
+def test_finish_leaves_the_count_as_it_was():
+    flow = Rainflow()
+    flow.add(np.array(ASTM[:5], dtype=float))
+    first = flow.finish()
+    assert np.array_equal(flow.finish(), first)
+    flow.add(np.array(ASTM[5:], dtype=float))
+    assert _by_range(flow.finish()) == ASTM_CYCLES
+
+
 @pytest.mark.parametrize("preset", ["sun2021", "sun2021_calibrated"])
 def test_the_rating_ball_load_makes_a_steady_load_iso_281s(preset):
     """Q_C is the largest ball load at the station's rated C (a duplex pair's, here), so a

@@ -106,12 +106,11 @@ class Rainflow:
         self._parts.append(cycles[:k])
 
     def finish(self) -> np.ndarray:
-        """The cycles (rows of range, mean, count), with the residue's ranges as half
-        cycles."""
+        """The cycles so far (rows of range, mean, count), with the residue's ranges as half
+        cycles. The count is not changed by it: more samples may follow."""
         s = self._stack[: self._n]
         residue = np.column_stack([np.abs(np.diff(s)), 0.5 * (s[1:] + s[:-1]),
                                    np.full(max(s.size - 1, 0), 0.5)])
-        self._n = 0
         return np.concatenate([*self._parts, residue.reshape(-1, 3)])
 
 
@@ -161,7 +160,9 @@ def drop_damage(cycles: np.ndarray | list, rolling_revs_weighted: float,
     """
     p = life_exponent(row)
     c = np.asarray(cycles, dtype=float).reshape(-1, 3)
-    impact = float(np.sum(c[:, 2] * ((c[:, 1] + 0.5 * c[:, 0]) / qc) ** p))
+    # summed in order, in Python's arithmetic (numpy's pairwise sum and power differ in the
+    # last bit)
+    impact = sum(n * ((mean + 0.5 * rng) / qc) ** p for rng, mean, n in c.tolist())
     logged = float(sum((q / qc) ** p for q in contact_peaks if q > 0.0))
     impact = max(impact, logged)
     d_impact = impact / (RATING_REVOLUTIONS * race_point_cycles_per_revolution(row))
