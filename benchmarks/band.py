@@ -76,9 +76,11 @@ def main() -> None:
     eff = (t["wall"] / n_cores) / pool["wall"]
     print(f"| local pool, {n_cores} workers [s] | | {pool['wall']:.2f} | efficiency {eff:.0%} |")
     for tag in ("baseline", "this checkout"):
-        # the pool's measured efficiency applied to both (the baseline's pool is not run)
-        proj = 10_000 / (rate[tag] * n_cores * eff) / 60.0
-        print(f"| 10 000 drops on {n_cores} cores, projected [min] ({tag}) | | {proj:.1f} | |")
+        ideal = 10_000 / (rate[tag] * n_cores) / 60.0
+        print(f"| 10 000 drops on {n_cores} cores, projected [min] ({tag}) | | {ideal:.1f} at "
+              f"full use of the cores, {ideal / eff:.1f} at this pool's efficiency | |")
+    # A few long drops among many short ones leave a small study's pool idle at its end (and
+    # its start-up is a second): a study of 10 000 drops keeps both workers busy.
 
 
 if __name__ == "__main__":
