@@ -1,6 +1,11 @@
 """Per-call cost of the compiled bearing force kernels (prints a table).
 
 Run: .venv/bin/python benchmarks/bearing.py
+
+The loops are compiled as the kernels' callers are (borrowed, ``rotordrop._jit``; a checkout
+from before borrowed kernels compiles them as plain ``njit``): a kernel called from code that
+counts references is not inlined there, and would be timed with a call's cost it never has
+in a run.
 """
 
 from __future__ import annotations
@@ -8,9 +13,19 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit
+from numba import njit as _numba_njit
 
 from rotordrop import load_preset
+
+try:
+    from rotordrop._jit import njit as _rd_njit
+
+    _rd_njit(borrowed=True)  # a checkout before borrowed kernels refuses the keyword
+
+    def njit(**kw):
+        return _rd_njit(borrowed=True, **kw)
+except TypeError:
+    njit = _numba_njit
 from rotordrop.bearing.loads import pair_forces, row_forces_per_ball, row_forces_sjovall
 from rotordrop.bearing.torque import row_friction_torque_Nm
 
@@ -48,7 +63,8 @@ def _loop_torque(n, p):
 
 
 def main() -> None:
-    p = np.array(load_preset("sun2021").auxiliary_bearing.row.kernel_params)
+    bearing = load_preset("sun2021").machine.stations[0].bearing.bearing()
+    p = np.array(getattr(bearing, "row", bearing).kernel_params)
     rows = [("row forces, Sjövall procedure", _loop_row, 2_000_000),
             ("duplex pair forces (2 rows)", _loop_pair, 2_000_000),
             ("row forces, per-ball sum (Z = 32)", _loop_per_ball, 200_000),
