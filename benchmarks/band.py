@@ -78,7 +78,7 @@ def main() -> None:
     for tag in ("baseline", "this checkout"):
         ideal = 10_000 / (rate[tag] * n_cores) / 60.0
         print(f"| 10 000 drops on {n_cores} cores, projected [min] ({tag}) | | {ideal:.1f} at "
-              f"full use of the cores, {ideal / eff:.1f} at this pool's efficiency | |")
+              f"full use of the cores, {ideal / eff:.1f} at this checkout's pool efficiency | |")
     # A few long drops among many short ones leave a small study's pool idle at its end (and
     # its start-up is a second): a study of 10 000 drops keeps both workers busy.
 

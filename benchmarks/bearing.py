@@ -2,10 +2,10 @@
 
 Run: .venv/bin/python benchmarks/bearing.py
 
-The loops are compiled as the kernels' callers are (borrowed, ``rotordrop._jit``; a checkout
-from before borrowed kernels compiles them as plain ``njit``): a kernel called from code that
-counts references is not inlined there, and would be timed with a call's cost it never has
-in a run.
+The loops are compiled borrowed, as the kernels' callers are (``rotordrop._jit``; plain
+``njit`` in a checkout from before borrowed kernels), and not cached: Numba's cache of a file
+outside rotordrop's compiled packages is keyed by this file alone, so run against another
+checkout (PYTHONPATH) it would serve the loops compiled against this one.
 """
 
 from __future__ import annotations
@@ -16,21 +16,24 @@ import numpy as np
 from numba import njit as _numba_njit
 
 from rotordrop import load_preset
-
-try:
-    from rotordrop._jit import njit as _rd_njit
-
-    _rd_njit(borrowed=True)  # a checkout before borrowed kernels refuses the keyword
-
-    def njit(**kw):
-        return _rd_njit(borrowed=True, **kw)
-except TypeError:
-    njit = _numba_njit
 from rotordrop.bearing.loads import pair_forces, row_forces_per_ball, row_forces_sjovall
 from rotordrop.bearing.torque import row_friction_torque_Nm
 
+try:
+    import inspect
 
-@njit(cache=True)
+    from rotordrop import _jit
+
+    BORROWED = "borrowed" in inspect.signature(_jit.njit).parameters
+except ImportError:  # a checkout from before rotordrop._jit
+    BORROWED = False
+
+
+def njit(**kw):
+    return _jit.njit(borrowed=True, **kw) if BORROWED else _numba_njit(**kw)
+
+
+@njit()
 def _loop_row(n, p):
     s = 0.0
     for i in range(n):
@@ -38,7 +41,7 @@ def _loop_row(n, p):
     return s
 
 
-@njit(cache=True)
+@njit()
 def _loop_pair(n, p):
     s = 0.0
     for i in range(n):
@@ -46,7 +49,7 @@ def _loop_pair(n, p):
     return s
 
 
-@njit(cache=True)
+@njit()
 def _loop_per_ball(n, p):
     s = 0.0
     for i in range(n):
@@ -54,7 +57,7 @@ def _loop_per_ball(n, p):
     return s
 
 
-@njit(cache=True)
+@njit()
 def _loop_torque(n, p):
     s = 0.0
     for i in range(n):

@@ -70,6 +70,7 @@ def main() -> None:
     end = r_fwd.dataset.isel(time=-1)
     y = np.array(end[[f[0] for f in L.STATE_FIELDS]].to_array().values).ravel()
     mode = np.array(end[[f[0] for f in L.MODE_FIELDS]].to_array().values, dtype=np.int64).ravel()
+    assert y.size == len(L.STATE_FIELDS) and mode.size == len(L.MODE_FIELDS)  # one station
     _rhs_loop(10, y.copy(), mode, p)
     n = 2_000_000
     t_rhs, _ = _best(lambda: _rhs_loop(n, y.copy(), mode, p))

@@ -5,13 +5,13 @@ Numba compiles the integrator once per model, on the first run that needs it, an
 machine code on disk (``cache=True``): a first run after an install would otherwise spend
 half a minute (model A) to minutes (model B) compiling before its first step. Warming runs a
 few milliseconds of each model's own preset, so that the cache holds its integrator before a
-user's first run. That first run then loads the cache instead: 4.9 s for model A's 0.5 s drop
-with its run file, the import included, against 38 s with the cache empty
+user's first run. That first run then loads the cache instead: 4.0 s for model A's 0.5 s drop
+with its run file, the import included, against 32 s with the cache empty
 (benchmarks/first_run.py).
 
-The models are warmed one at a time: on the 2-core development machine two compiles side by
-side took 2.6 times as long each (model B 389 s against 150 s alone), and numba's cache index
-has no lock against two processes saving at once.
+The models are warmed one at a time: the 2-core development machine's two CPUs behave like
+the two threads of one core (two compiles side by side took 2.6 times as long each), and
+numba's cache index has no lock against two processes saving at once.
 """
 
 from __future__ import annotations

@@ -25,18 +25,17 @@ def _geometry(cfg: Config):
     return reduced(cfg), rot.nodes_m - rot.center_of_mass_m, station_nodes(cfg)
 
 
-def displacement_blocks(ds: xr.Dataset, cfg: Config, i0: int = 0, i1: int | None = None,
-                        rows: int | None = None) -> Iterator[tuple[int, int, np.ndarray]]:
+def displacement_blocks(ds: xr.Dataset, cfg: Config, i0: int = 0, i1: int | None = None
+                        ) -> Iterator[tuple[int, int, np.ndarray]]:
     """``(a, b, u)`` in time order, u[i, node] = (x, y) of every node at samples a … b − 1
-    (m), from the stations' journal points and the modes' amplitudes through T; ``rows``
-    samples a block (``output.BLOCK_ROWS`` unless given)."""
+    (m), from the stations' journal points and the modes' amplitudes through T."""
     if cfg.model != "flexible":
         raise ValueError(f"the run's model is {cfg.model}: only model flexible has a shaft's "
                          "nodes")
     red, _, _ = _geometry(cfg)
     n_modes = cfg.machine.rotor.n_modes
     names = ["x", "y", *(f"modal_amplitude_{j}" for j in range(n_modes))]
-    for a, b, v in blocks(ds, names, i0=i0, i1=i1, rows=rows, station=None):
+    for a, b, v in blocks(ds, names, i0=i0, i1=i1, station=None):
         x, y = np.asarray(v["x"]), np.asarray(v["y"])
         q = np.column_stack([x[:, 0], y[:, 0], x[:, 1], y[:, 1],
                              *(v[f"modal_amplitude_{j}"] for j in range(n_modes))])
@@ -53,9 +52,6 @@ def bending(u: np.ndarray, z: np.ndarray, nodes: Sequence[int]) -> np.ndarray:
     return np.hypot(*np.moveaxis(u - line, -1, 0))
 
 
-METRIC_ROWS = 1 << 13  # samples per block of shaft_metrics
-
-
 def shaft_metrics(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     """The largest lateral displacement |u| of any node over the run and where, the largest
     bending (``bending``) and where, and the largest |u| of each of ``analysis.shaft_nodes``
@@ -63,9 +59,7 @@ def shaft_metrics(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
     _, z, st_nodes = _geometry(cfg)
     u_max = np.zeros(z.size)
     b_max = np.zeros(z.size)
-    # Blocks small enough for their temporaries (every node's u, its line, its bending) to
-    # stay in cache: over a whole 20 s run at once they were a third of the run's time.
-    for _, _, u in displacement_blocks(ds, cfg, rows=METRIC_ROWS):
+    for _, _, u in displacement_blocks(ds, cfg):
         u_max = np.maximum(u_max, np.hypot(u[..., 0], u[..., 1]).max(axis=0, initial=0.0))
         b_max = np.maximum(b_max, bending(u, z, st_nodes).max(axis=0, initial=0.0))
     iu, ib = int(np.argmax(u_max)), int(np.argmax(b_max))
