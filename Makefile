@@ -6,12 +6,12 @@ STAMP  := $(VENV)/.installed
 WARM   := $(VENV)/.warm-rigid_3dof
 KERNEL_SOURCES := $(shell find src/rotordrop/bearing src/rotordrop/solver src/rotordrop/models -name '*.py')
 
-.PHONY: demo test validate lint bench clean-cache docs-figures
+.PHONY: demo test validate lint bench clean-cache docs-figures docs
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test,fe]"
+	$(PY) -m pip install --quiet -e ".[test,fe,docs]"
 	touch $(STAMP)
 
 # Model A's kernels compiled into numba's cache ahead of the first run (rotordrop warm-cache),
@@ -24,7 +24,7 @@ demo: $(WARM)
 	$(PY) -m rotordrop.demo demo-output
 
 test: $(WARM)
-	$(PY) -m ruff check src tests benchmarks scripts
+	$(PY) -m ruff check src tests benchmarks scripts docs examples
 	$(PY) -m pytest
 
 # The paper's claims on the calibrated preset: the full c_Tf sweep and the Monte Carlo in the
@@ -33,8 +33,15 @@ validate: $(STAMP)
 	$(PY) -m rotordrop.validation -o validation-output
 	$(PY) -m pytest -m validation tests/validation -q
 
+# The documentation site, offline, into out/docs/ (open out/docs/index.html): the pages of docs/,
+# the command line's reference generated from it, the API from the docstrings, and the gallery
+# (examples/gallery), whose examples run during the build. Every warning is an error.
+docs: $(WARM)
+	$(PY) -m sphinx -b html -W --keep-going docs out/docs
+	@echo "open out/docs/index.html"
+
 lint: $(STAMP)
-	$(PY) -m ruff check src tests benchmarks scripts
+	$(PY) -m ruff check src tests benchmarks scripts docs examples
 
 # The docs' report screenshot and temperature figure, from examples/thermal_drop.toml (needs
 # Chromium).

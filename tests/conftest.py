@@ -28,3 +28,10 @@ def paper_runs(preset):
 
     return {ctf: simulate(preset.with_overrides({"auxiliary_bearing.friction_torque_coefficient": ctf}))
             for ctf in (0.1, 2.0)}
+
+
+def pytest_collection_modifyitems(config, items):
+    """The documentation site's build runs last: its gallery runs every model, whose kernels the
+    tests before it have compiled into numba's cache by then (from an empty cache, model B's
+    alone take minutes)."""
+    items.sort(key=lambda item: item.get_closest_marker("site") is not None)

@@ -474,7 +474,7 @@ def reconstruct_forces(record: Record, cfg: Config, *, q: float | None = None,
 def unbalance_bound(cfg: Config, estimated: np.ndarray) -> np.ndarray:
     """(N, n_st): per sample and station, a bound (kg m; times Ω² a force) on how much of the
     unbalance a smoother with its phase unknown may have taken for contact force, or the
-    other way. The unbalance states' error is at most |Û| + U (the estimate's magnitude and
+    other way. The unbalance states' error is at most ‖Û‖ + U (the estimate's magnitude and
     the case's), by the triangle inequality; a station carries its share of the unbalances'
     force and moment at the worst of their phases. Model A: the AB-plane unbalance. Model B
     with its centre held: the couple over the station's height; free: the static unbalance and

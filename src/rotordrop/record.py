@@ -285,7 +285,7 @@ def pivots(cfg) -> bool:
 def line_weights(z_from: np.ndarray, z_to: np.ndarray, pivot: bool) -> np.ndarray:
     """(len(z_to), len(z_from)): the weights that give a rigid rotor's lateral displacement at
     heights ``z_to`` from its displacements at ``z_from``, the line through them fitted by
-    least squares (through the centre of mass, z = 0, where it ``pivot``s)."""
+    least squares (through the centre of mass, z = 0, when ``pivot`` is true)."""
     z_from, z_to = np.asarray(z_from, dtype=float), np.asarray(z_to, dtype=float)
     X = z_from[:, None] if pivot else np.column_stack([np.ones_like(z_from), z_from])
     if np.linalg.matrix_rank(X) < X.shape[1]:

@@ -291,9 +291,9 @@ def plot_temperatures(result, ax=None, window: Sequence[float] | None = None):
 def plot_shaft(result, ax=None, window: Sequence[float] | None = None,
                at_s: float | None = None):
     """A flexible rotor's deflected shape (model flexible, model.md §13): each node's lateral
-    displacement |u| along the shaft at the sample nearest ``at_s``, or (None) where a
+    displacement ‖u‖ along the shaft at the sample nearest ``at_s``, or (None) where a
     station's journal point is farthest out in ``window`` (the whole run by default), and the
-    envelope of |u| over the window; the stations and their clearances marked."""
+    envelope of ‖u‖ over the window; the stations and their clearances marked."""
     cfg = result.config
     if cfg.model != "flexible":
         raise ValueError(f"the run's model is {cfg.model}: only model flexible has a deflected "

@@ -22,7 +22,7 @@ __all__ = ["classify_whirl", "filtered_whirl_speed", "transition_time_paper",
 def transition_time_paper(t: np.ndarray, w: np.ndarray, horizon_s: float, window_s: float,
                           tolerance: float) -> float:
     """T_t by the paper's rule against the steady value found ahead: the first t0 such that
-    |ᾱ̇(t) − m| ≤ tolerance · |m| for every t in [t0, t0 + horizon_s], m the mean of ᾱ̇ over the
+    ‖ᾱ̇(t) − m‖ ≤ tolerance · ‖m‖ for every t in [t0, t0 + horizon_s], m the mean of ᾱ̇ over the
     last ``window_s`` of that horizon. Near the end of the run the horizon is cut at the end
     (the paper's rule against the final value), and t0 must leave at least min(horizon, half
     the run) after it, so that a quiet last window alone never counts as settled. NaN if it

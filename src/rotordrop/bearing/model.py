@@ -383,7 +383,8 @@ class BearingPair:
 
     @property
     def dynamic_load_rating(self) -> float:
-        """C of the pair: catalogue value, else 2^0.7 C_row (ISO 281, i = 2)."""
+        """The pair's dynamic load rating C, the catalogue value or else 2^0.7 C_row (ISO 281,
+        i = 2)."""
         if self._C is not None:
             return self._C
         if self.row.dynamic_load_rating_N is not None:

@@ -1,0 +1,81 @@
+"""Sphinx configuration of rotordrop's documentation site (``make docs`` → ``out/docs/``).
+
+The pages are the Markdown files of ``docs/`` (MyST), the command reference is generated from
+the command line itself at every build (``_ext/cli_pages.py``), the API reference from the
+docstrings, and the gallery runs ``examples/gallery/plot_*.py`` during the build
+(sphinx-gallery). Everything it needs is installed with the ``docs`` extra; the build reads
+nothing from the network (MathJax is served from the site itself).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "_ext"))
+
+from rotordrop import __version__  # noqa: E402
+
+project = "rotordrop"
+author = "rotordrop developers"
+copyright = "2026, rotordrop developers"
+version = release = __version__
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx_gallery.gen_gallery",
+    "sphinx-mathjax-offline",  # MathJax 3 copied into the site: the pages render offline
+    "cli_pages",
+    "figures_loaded",
+]
+
+source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
+root_doc = "index"
+exclude_patterns = ["_build", "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip", "**/*.codeobj.json"]
+
+# The Markdown pages read on GitHub and here alike: $$ … $$ blocks are display maths, `#`
+# headings get anchors (model.md's § links), and a link to a page of docs/ stays a link.
+myst_enable_extensions = ["dollarmath", "amsmath", "deflist", "colon_fence"]
+myst_heading_anchors = 3
+myst_dmath_double_inline = True
+suppress_warnings = ["myst.header"]  # pages start at "#", subsections skip levels on purpose
+
+autodoc_typehints = "description"
+autodoc_member_order = "bysource"
+autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
+autosummary_generate = False
+napoleon_google_docstring = False
+napoleon_numpy_docstring = True
+
+html_theme = "furo"
+html_title = f"rotordrop {__version__}"
+html_static_path = ["_static"]
+html_show_sourcelink = False
+
+# A gallery example that fails fails the build; each runs in the folder of its script.
+sphinx_gallery_conf = {
+    "examples_dirs": str(HERE.parent / "examples" / "gallery"),
+    "gallery_dirs": "gallery",
+    "filename_pattern": r"/plot_",
+    "within_subsection_order": "FileNameSortKey",
+    "abort_on_example_error": True,
+    "download_all_examples": False,
+    "show_memory": False,
+    "remove_config_comments": True,
+    "matplotlib_animations": False,
+    "image_scrapers": ("matplotlib",),
+    "reset_modules": ("matplotlib",),
+    "capture_repr": ("_repr_html_", "__repr__"),
+}
+if os.environ.get("ROTORDROP_DOCS_NO_GALLERY"):  # a quick look at the text pages only
+    sphinx_gallery_conf["plot_gallery"] = "False"
