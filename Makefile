@@ -35,9 +35,12 @@ validate: $(STAMP)
 
 # The documentation site, offline, into out/docs/ (open out/docs/index.html): the pages of docs/,
 # the command line's reference generated from it, the API from the docstrings, and the gallery
-# (examples/gallery), whose examples run during the build. Every warning is an error.
-docs: $(WARM)
-	$(PY) -m sphinx -b html -W --keep-going docs out/docs
+# (examples/gallery), whose examples run during the build and use every model: their kernels
+# are compiled first (minutes from an empty cache, seconds after). Every warning is an error;
+# -E reads every page again, so that a docstring's change shows.
+docs: $(STAMP)
+	$(PY) -m rotordrop warm-cache
+	$(PY) -m sphinx -b html -E -W --keep-going docs out/docs
 	@echo "open out/docs/index.html"
 
 lint: $(STAMP)

@@ -31,7 +31,6 @@ extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
-    "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     "sphinx_gallery.gen_gallery",
     "sphinx-mathjax-offline",  # MathJax 3 copied into the site: the pages render offline
@@ -52,10 +51,24 @@ suppress_warnings = ["myst.header"]  # pages start at "#", subsections skip leve
 
 autodoc_typehints = "description"
 autodoc_member_order = "bysource"
-autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
+autodoc_default_options = {"undoc-members": False, "show-inheritance": False}
 autosummary_generate = False
-napoleon_google_docstring = False
-napoleon_numpy_docstring = True
+
+# A cross-reference that finds no target is a warning, hence an error under -W; the names
+# ignored are outside this package (numpy, pandas, xarray, pydantic, matplotlib, the standard
+# library), whose documentation this offline build does not link to.
+nitpicky = True
+nitpick_ignore_regex = [
+    # pydantic's field constraints, as autodoc spells a field's annotation (gt=0.0, ...)
+    ("py:class", r"(annotated_types|types)\..*|(gt|ge|lt|le|required|discriminator|annotation)=.*|FieldInfo"),
+    # the case's sections: documented key by key in case-files.md and by `rotordrop params show`
+    ("py:class", r"rotordrop\.config\..*"),
+    ("py:.*", r"(numpy|np|pandas|pd|xarray|xr|pydantic|matplotlib|plt|scipy|typing|pathlib|collections"
+              r"|os|datetime|concurrent|distributed|dask|ross)(\..*)?"),
+    ("py:.*", r"(int|float|str|bool|bytes|dict|list|tuple|set|object|None|Any|Callable|Sequence|Mapping"
+              r"|Iterable|Iterator|Path|ndarray|DataFrame|Dataset|Axes|Figure|BaseModel|Literal|Self"
+              r"|optional|array-like|callable)"),
+]
 
 html_theme = "furo"
 html_title = f"rotordrop {__version__}"
@@ -69,6 +82,12 @@ sphinx_gallery_conf = {
     "filename_pattern": r"/plot_",
     "within_subsection_order": "FileNameSortKey",
     "abort_on_example_error": True,
+    # Every build runs every example, even one whose source is unchanged: the examples are the
+    # test that the library still does what the pages say.
+    "run_stale_examples": True,
+    # No page of computation times: sphinx-gallery's loads its table scripts from CDNs, and
+    # the site must read offline.
+    "write_computation_times": False,
     "download_all_examples": False,
     "show_memory": False,
     "remove_config_comments": True,

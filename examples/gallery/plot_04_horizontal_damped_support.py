@@ -82,16 +82,15 @@ for name, t in out_of_validity(s, cfg):
 # long contacts rather than a train of impacts. What it bounces on is the mounts. Each
 # carries about 1.2 kN, half the rotor's weight, on 5 MN/m, so it sinks by about a quarter
 # of a millimetre at rest and by twice that in the first bounce, and the rotor rides on them
-# at about 30 Hz (√(k/m) with some 120 kg on each). The largest contact force, 2.5 kN, is a
+# at about 30 Hz (√(k/m)/2π with some 120 kg on each). The largest contact force, 2.5 kN, is a
 # few per cent of the bearing's rated dynamic load, and the mounts pass at most 2.7 kN to
 # the frame. The whirl is ``irregular``: the rotor rocks in the bottom of its bearings
 # rather than going round them (docs/model.md §2).
 #
-# The full coast-down of the case file (``rotordrop simulate
-# examples/horizontal_power_loss.toml``, 1 kHz output; about 17 s of computing on the
-# development machine) spins down to 3000 r/min at 29.5 s. Its largest normal force stays
-# that of the landing, 2.54 kN (1.47 kN in 0.5–5 s, 1.82 kN in 5–20 s), its largest
-# support force 2.70 kN; the whirl stays irregular, and the bearing model is never left.
+# The case file itself runs the whole coast-down, until its stop rule ends it at 3000 r/min
+# (about half a minute of simulated time, some seconds of computing):
+# ``rotordrop simulate examples/horizontal_power_loss.toml -o out/hpl.nc``, then
+# ``rotordrop report out/hpl.nc -o out/hpl.html`` for its figures and verdict.
 
 # %%
 # The fall and the orbits

@@ -54,8 +54,8 @@ print(f"{cfg0.machine.rotor.n_modes} fixed-interface modes, the lowest pairs at 
 # :func:`rotordrop.fe.critical_speeds_hz` gives the speeds at which a forward whirl frequency
 # equals the spin, free or with a linear spring at each station. Between impacts the journals
 # are free and the first crossing lies far above the running speed; held at both auxiliary
-# bearings by a contact stiffness of the order of 10⁸ N/m, the rotor's rigid-body modes come
-# down to 89 Hz, close to the 83.3 Hz the rotor runs at (docs/model.md §13.1).
+# bearings by a contact stiffness of the order of 10⁸ N/m, the rotor's lowest critical speed
+# comes down to 89 Hz, close to the 83.3 Hz the rotor runs at (docs/model.md §13.1).
 
 running_hz = cfg0.initial_state.spin_speed_rad_s / (2.0 * np.pi)
 print(f"running speed {running_hz:.1f} Hz")

@@ -56,7 +56,7 @@ print(f"record: {record.time_s.size} samples at {record.rate_hz:g} Hz over "
 #
 # Once the rotor rolls round its bearing in co-rotating forward whirl, the journal and the
 # inner ring turn together and the ring torque alone slows them: (J_p + J_IR) dΩ/dt ≈ −c_Tf T,
-# T Palmgren's torque at the measured speed and loads (docs/model.md §7.4). The direct route
+# T Palmgren's torque at the measured speed and loads (docs/model.md §11, case V14). The direct route
 # of :func:`rotordrop.estimate.estimate` finds the longest stretch of steady forward whirl,
 # fits a straight line to the spin over it, and divides. Its small bias is measured on a
 # simulation of the machine's own case at the first estimate and taken out, and its whole

@@ -139,7 +139,7 @@ def _slip(key: str, value: float, low: float, high: float) -> str | None:
 
 def implausible_values(cfg: Config) -> list[Implausible]:
     """Every value of ``cfg`` outside its plausible range, in rule order; each names the key as
-    :func:`rotordrop.config_v1.shown_key` does (its schema-1 name beside it)."""
+    ``rotordrop.config_v1.shown_key`` does (its schema-1 name beside it)."""
     from .config import get_dotted
     from .config_v1 import shown_key
 

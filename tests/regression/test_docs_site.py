@@ -1,5 +1,6 @@
-"""The documentation site: built as ``make docs`` builds it, with every warning an error, its
-gallery run, then read as a browser would: every link and resource inside the site resolves,
+"""The documentation site: built as ``make docs`` builds it, with every warning an error and
+no network (where a network namespace can be made), its gallery run, then read as a browser
+would: every link and resource inside the site resolves,
 nothing is fetched from outside it, and in headless Chromium the start page and a gallery page
 load every figure (and the model page typesets every formula).
 
@@ -38,6 +39,9 @@ class _Page(HTMLParser):
         for key in ("href", "src"):
             if a.get(key) is not None:
                 self.links.append((f"{tag}.{key}", a[key]))
+        for candidate in (a.get("srcset") or "").split(","):
+            if candidate.strip():
+                self.links.append((f"{tag}.src", candidate.split()[0]))
 
 
 def _parse(path: Path) -> _Page:
@@ -46,11 +50,20 @@ def _parse(path: Path) -> _Page:
     return page
 
 
+def _offline() -> list[str]:
+    """A prefix that runs a command with no network at all (a private network namespace, which
+    root may make), so that the build shows it needs none; empty where that is not possible."""
+    probe = ["unshare", "-n", "true"]
+    if shutil.which("unshare") and subprocess.run(probe, capture_output=True).returncode == 0:
+        return ["unshare", "-n"]
+    return []
+
+
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("site") / "html"
-    build = subprocess.run([sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going", "-q",
-                            str(ROOT / "docs"), str(out)], capture_output=True, text=True,
+    build = subprocess.run([*_offline(), sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going",
+                            "-q", str(ROOT / "docs"), str(out)], capture_output=True, text=True,
                            cwd=ROOT, timeout=900)
     assert build.returncode == 0, (build.stdout + build.stderr)[-4000:]
     return out
@@ -60,20 +73,22 @@ def test_pages_and_generated_references(site):
     for page in ("index", "getting-started", "model", "validation", "architecture", "case-files",
                  "survival", "estimate", "api", "changelog", "cli/index", "gallery/index"):
         assert (site / f"{page}.html").is_file(), page
-    # One page per command, from the command line itself.
+    # One page per command and subcommand, from the command line itself, with every option.
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    import cli_pages
     import typer
 
     from rotordrop.cli import app
 
     root = typer.main.get_command(app)
-    ctx = root.context_class(root, info_name="rotordrop")
-    for name in root.list_commands(ctx):
-        text = (site / "cli" / f"{name}.html").read_text()
-        cmd = root.get_command(ctx, name)
+    commands = list(cli_pages._commands(root, root.context_class(root, info_name="rotordrop")))
+    assert {"simulate", "sweep", "params-show", "params-validate"} <= {"-".join(p) for p, _, _ in commands}
+    for path, cmd, _ in commands:
+        text = (site / "cli" / f"{'-'.join(path)}.html").read_text()
         for p in cmd.params:
             for opt in p.opts:
                 if opt.startswith("--"):
-                    assert opt in text, (name, opt)
+                    assert opt in text, (path, opt)
     api = (site / "api.html").read_text()
     for name in ("rotordrop.simulate", "rotordrop.load_config", "rotordrop.sweep.sweep",
                  "rotordrop.estimate.estimate", "rotordrop.fe.craig_bampton"):
@@ -86,28 +101,54 @@ def test_pages_and_generated_references(site):
         assert imgs, ex.name
 
 
-def test_links_inside_the_site_resolve_and_nothing_comes_from_outside(site):
-    pages = {p: _parse(p) for p in site.rglob("*.html")}
-    assert len(pages) > 20
+def site_problems(site: Path) -> tuple[list, list]:
+    """(broken, external): every link or resource of a page that does not resolve inside the
+    site (a missing file, a missing anchor, a path that leaves the site), and every resource a
+    page would fetch from outside it (a script, a stylesheet, an image)."""
+    site = site.resolve()
+    pages = {p.resolve(): _parse(p) for p in site.rglob("*.html")}
     broken, external = [], []
     for path, page in pages.items():
+        where = str(path.relative_to(site))
         for what, url in page.links:
             parts = urlsplit(url)
             if parts.scheme in ("http", "https") or url.startswith("//"):
                 if what in ("script.src", "link.href", "img.src"):
-                    external.append((path.name, url))  # a resource the page would fetch
+                    external.append((where, url))
                 continue
             if parts.scheme in ("mailto", "data", "javascript"):
                 continue
             target = path if not parts.path else (path.parent / unquote(parts.path)).resolve()
             if target.is_dir():
                 target = target / "index.html"
-            if not target.exists():
-                broken.append((str(path.relative_to(site)), url))
+            if not target.is_relative_to(site) or not target.exists():
+                broken.append((where, url))
                 continue
             frag = unquote(parts.fragment)
             if frag and target.suffix == ".html" and frag not in pages.get(target, _Page()).ids:
-                broken.append((str(path.relative_to(site)), url))
+                broken.append((where, url))
+    return broken, external
+
+
+def test_the_link_check_finds_each_kind_of_fault(tmp_path):
+    site = tmp_path / "site"
+    (site / "sub").mkdir(parents=True)
+    (site / "b.html").write_text('<h1 id="there">B</h1><img src="sub/fig.png">')
+    (site / "sub" / "fig.png").write_bytes(b"png")
+    (site / "a.html").write_text(
+        '<a href="b.html#there">fine</a> <a href="#top" id="top">fine</a> <a href="https://x.org">fine</a>'
+        '<a href="missing.html">1</a> <a href="b.html#nowhere">2</a> <a href="../outside.html">3</a>'
+        '<img srcset="sub/fig.png 1x, sub/gone.png 2x"> <script src="https://cdn.example/x.js"></script>')
+    (tmp_path / "outside.html").write_text("<p>not the site's</p>")
+    broken, external = site_problems(site)
+    assert sorted(u for _, u in broken) == ["../outside.html", "b.html#nowhere", "missing.html",
+                                            "sub/gone.png"]
+    assert external == [("a.html", "https://cdn.example/x.js")]
+
+
+def test_links_inside_the_site_resolve_and_nothing_comes_from_outside(site):
+    assert len(list(site.rglob("*.html"))) > 20
+    broken, external = site_problems(site)
     assert not broken, broken[:20]
     assert not external, external[:20]
 
@@ -131,15 +172,50 @@ def _rendered(page: Path, profile: Path) -> dict[str, str]:
     return dict(re.findall(r'(data-[a-z]+)="([^"]*)"', body.group(0)))
 
 
-@pytest.mark.skipif(_chromium() is None, reason="no Chromium installed (CI installs Debian's "
-                    "chromium; locally: apt-get install chromium)")
+needs_chromium = pytest.mark.skipif(_chromium() is None, reason="no Chromium installed (CI installs "
+                                    "Debian's chromium; locally: apt-get install chromium)")
+
+
+def _figures(attrs: dict[str, str]) -> tuple[int, int]:
+    loaded, total = map(int, attrs["data-figures"].split("/"))
+    return loaded, total
+
+
+def _maths(attrs: dict[str, str]) -> tuple[int, int, int]:
+    m = re.fullmatch(r"(\d+) of (\d+) rendered, (\d+) errors", attrs["data-maths"])
+    assert m, attrs
+    return int(m.group(1)), int(m.group(2)), int(m.group(3))
+
+
+@needs_chromium
+def test_the_browser_check_sees_a_missing_figure_and_a_tex_mistake(tmp_path):
+    """The page script's counts on a page with one figure missing, an undefined macro and an
+    unbalanced brace (the site's own MathJax and script)."""
+    import importlib.util
+
+    mathjax = Path(importlib.util.find_spec("sphinx-mathjax-offline").origin).parent / "static" / "mathjax"
+    page = tmp_path / "page.html"
+    shutil.copytree(mathjax, tmp_path / "mathjax")
+    shutil.copy(ROOT / "docs" / "_static" / "figures-loaded.js", tmp_path)
+    shutil.copy(ROOT / "docs" / "figures" / "fig3_whirl_vs_ctf.png", tmp_path / "fig.png")
+    page.write_text(
+        '<html><head><script defer src="mathjax/tex-chtml.js"></script>'
+        '<script src="figures-loaded.js"></script></head><body>'
+        '<img src="fig.png"><img src="gone.png">'
+        '<div class="math">\\[x = \\undefinedmacro y\\]</div><div class="math">\\[x = {y\\]</div>'
+        '<div class="math">\\[x = y\\]</div></body></html>')
+    attrs = _rendered(page, tmp_path / "profile")
+    assert _figures(attrs) == (1, 2)
+    rendered, total, errors = _maths(attrs)
+    assert total == 3 and rendered < total and errors >= 1
+
+
+@needs_chromium
 def test_pages_render_in_headless_chromium(site, tmp_path):
-    start = _rendered(site / "index.html", tmp_path / "p1")
-    loaded, total = map(int, start["data-figures"].split("/"))
-    assert loaded == total
-    example = _rendered(site / "gallery" / "plot_01_paper_case.html", tmp_path / "p2")
-    loaded, total = map(int, example["data-figures"].split("/"))
-    assert total >= 2 and loaded == total, example
-    model = _rendered(site / "model.html", tmp_path / "p3")
-    m = re.fullmatch(r"(\d+) rendered, (\d+) errors", model["data-maths"])
-    assert m and int(m.group(1)) >= 50 and m.group(2) == "0", model
+    for page, at_least in (("index.html", 1), ("validation.html", 4),
+                           ("gallery/plot_01_paper_case.html", 4)):
+        attrs = _rendered(site / page, tmp_path / page.replace("/", "_"))
+        loaded, total = _figures(attrs)
+        assert total >= at_least and loaded == total, (page, attrs)
+    rendered, total, errors = _maths(_rendered(site / "model.html", tmp_path / "model"))
+    assert total >= 50 and rendered == total and errors == 0, (rendered, total, errors)

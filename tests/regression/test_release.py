@@ -128,6 +128,8 @@ def test_installed_wheel_runs_outside_the_checkout(dist, tmp_path):
     cmd = [str(venv / "bin" / "rotordrop"), "simulate", "--t-end", "0.05", "--quiet",
            "-o", str(work / "run.nc"), "--summary-json", str(work / "summary.json")]
     prefix = _read_only(pkg)
+    READ_ONLY_CHECKED["done"] = prefix is not None
+    checkout_caches = _caches(ROOT / "src")
     run = subprocess.run([*(prefix or []), *cmd], capture_output=True, text=True, cwd=work, env=env,
                          timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
@@ -142,9 +144,27 @@ def test_installed_wheel_runs_outside_the_checkout(dist, tmp_path):
     # installed package when that is writable, else the user's cache folder. Never into the
     # checkout.
     in_pkg = list(pkg.rglob("*.nbi"))
-    in_home = list((home / ".cache").rglob("*.nbi")) if (home / ".cache").exists() else []
+    in_home = list((home / ".cache" / "numba").rglob("*.nbi")) if (home / ".cache").exists() else []
     if prefix is not None:  # the package's folder was read-only: the user's cache folder
         assert not in_pkg and in_home, (in_pkg[:3], in_home[:3])
-    else:
-        assert in_pkg or in_home
-    assert not [p for p in in_pkg + in_home if p.is_relative_to(ROOT)]
+    else:  # a user's own venv: beside the package
+        assert in_pkg and not in_home, (in_pkg[:3], in_home[:3])
+    assert _caches(ROOT / "src") == checkout_caches  # nothing compiled into the checkout
+
+
+READ_ONLY_CHECKED: dict[str, bool] = {}
+
+
+def _caches(folder: Path) -> dict[str, float]:
+    return {str(p): p.stat().st_mtime for p in folder.rglob("*.nbi")}
+
+
+def test_the_read_only_install_was_checked():
+    """Says so, as a skip, where the run above could not make the package's folder read-only
+    (neither a user without write access nor a private mount namespace), so that a silently
+    weaker check shows in the test summary."""
+    if "done" not in READ_ONLY_CHECKED:
+        pytest.skip("the installed-wheel test did not run")
+    if not READ_ONLY_CHECKED["done"]:
+        pytest.skip("could not make the installed package read-only here (root without unshare -m): "
+                    "the cache's fallback to the user's folder was not checked")

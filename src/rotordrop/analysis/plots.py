@@ -1,7 +1,7 @@
 """Figures of one touchdown and of a set of runs (the paper's Figs 3–7).
 
 Each function draws on ``ax`` (a new figure when None) and returns the Axes; none calls
-``plt.show()``. Quantities come from the run dataset and the metrics of :mod:`.metrics`, so
+``plt.show()``. Quantities come from the run dataset and the metrics of ``analysis.metrics``, so
 a figure and the summary can never disagree.
 """
 

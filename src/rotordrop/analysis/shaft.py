@@ -53,8 +53,8 @@ def bending(u: np.ndarray, z: np.ndarray, nodes: Sequence[int]) -> np.ndarray:
 
 
 def shaft_metrics(ds: xr.Dataset, cfg: Config) -> dict[str, Any]:
-    """The largest lateral displacement |u| of any node over the run and where, the largest
-    bending (``bending``) and where, and the largest |u| of each of ``analysis.shaft_nodes``
+    """The largest lateral displacement ‖u‖ of any node over the run and where, the largest
+    bending (``bending``) and where, and the largest ‖u‖ of each of ``analysis.shaft_nodes``
     (``max_shaft_deflection_node_<k>_m``)."""
     _, z, st_nodes = _geometry(cfg)
     u_max = np.zeros(z.size)
