@@ -37,10 +37,12 @@ validate: $(STAMP)
 # the command line's reference generated from it, the API from the docstrings, and the gallery
 # (examples/gallery), whose examples run during the build and use every model: their kernels
 # are compiled first (minutes from an empty cache, seconds after). Every warning is an error;
-# -E reads every page again, so that a docstring's change shows.
+# -E reads every page again, so that a docstring's change shows; the site is made anew (no page
+# of an older build is left in it), its doctrees beside it.
 docs: $(STAMP)
 	$(PY) -m rotordrop warm-cache
-	$(PY) -m sphinx -b html -E -W --keep-going docs out/docs
+	rm -rf out/docs
+	$(PY) -m sphinx -b html -E -W --keep-going -d out/.doctrees docs out/docs
 	@echo "open out/docs/index.html"
 
 lint: $(STAMP)

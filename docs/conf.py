@@ -74,6 +74,7 @@ html_theme = "furo"
 html_title = f"rotordrop {__version__}"
 html_static_path = ["_static"]
 html_show_sourcelink = False
+html_copy_source = False  # the pages' Markdown is in the repository, not in the site
 
 # A gallery example that fails fails the build; each runs in the folder of its script.
 sphinx_gallery_conf = {

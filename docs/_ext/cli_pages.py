@@ -40,7 +40,7 @@ def _page(path, cmd, ctx) -> str:
              ""]
     if cmd.help:
         lines += ["```text", cmd.help.strip(), "```", ""]
-    args = [p for p in cmd.params if p.param_type_name == "argument"]
+    args = [p for p in cmd.params if p.param_type_name == "argument" and not getattr(p, "hidden", False)]
     opts = [p for p in cmd.params if p.param_type_name == "option" and not getattr(p, "hidden", False)]
     if args:
         lines += ["## Arguments", "", "| argument | help |", "|---|---|"]
@@ -57,7 +57,8 @@ def _page(path, cmd, ctx) -> str:
         lines.append("")
     if hasattr(cmd, "list_commands"):
         lines += ["## Commands", "", "```{toctree}", ":maxdepth: 1", ""]
-        lines += ["-".join((*path, n)) for n in sorted(cmd.list_commands(ctx))]
+        lines += ["-".join((*sub_path, )) for sub_path, _, _ in _commands(cmd, ctx, path)
+                  if len(sub_path) == len(path) + 1]
         lines += ["```", ""]
     return "\n".join(lines)
 

@@ -23,8 +23,8 @@ force the mounts pass to the machine's frame: the numbers a designer of the moun
 #
 # That coast-down lasts about 30 s of simulated time. Here the run is cut to 0.3 s, the
 # power loss, the fall and the first 0.27 s of rubbing, and the output is sampled at 10 kHz
-# instead of the file's 1 kHz, so that the impacts show in the figures. The numbers of the
-# full coast-down follow below.
+# instead of the file's 1 kHz, so that the impacts show in the figures; how to run the full
+# coast-down is said below.
 
 from pathlib import Path
 

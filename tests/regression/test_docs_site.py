@@ -50,13 +50,17 @@ def _parse(path: Path) -> _Page:
     return page
 
 
+OFFLINE: dict[str, bool] = {}
+
+
 def _offline() -> list[str]:
     """A prefix that runs a command with no network at all (a private network namespace, which
-    root may make), so that the build shows it needs none; empty where that is not possible."""
+    root may make), so that the build shows it needs none; empty where that is not possible
+    (``test_the_build_ran_without_a_network`` then says so, as a skip)."""
     probe = ["unshare", "-n", "true"]
-    if shutil.which("unshare") and subprocess.run(probe, capture_output=True).returncode == 0:
-        return ["unshare", "-n"]
-    return []
+    OFFLINE["done"] = bool(shutil.which("unshare")) and subprocess.run(
+        probe, capture_output=True).returncode == 0
+    return ["unshare", "-n"] if OFFLINE["done"] else []
 
 
 @pytest.fixture(scope="module")
@@ -67,6 +71,12 @@ def site(tmp_path_factory) -> Path:
                            cwd=ROOT, timeout=900)
     assert build.returncode == 0, (build.stdout + build.stderr)[-4000:]
     return out
+
+
+def test_the_build_ran_without_a_network(site):
+    if not OFFLINE["done"]:
+        pytest.skip("no network namespace could be made here: the site was built with the network "
+                    "reachable (its pages are still checked to fetch nothing from outside)")
 
 
 def test_pages_and_generated_references(site):
@@ -86,9 +96,9 @@ def test_pages_and_generated_references(site):
     for path, cmd, _ in commands:
         text = (site / "cli" / f"{'-'.join(path)}.html").read_text()
         for p in cmd.params:
-            for opt in p.opts:
+            for opt in (*p.opts, *getattr(p, "secondary_opts", ())):
                 if opt.startswith("--"):
-                    assert opt in text, (path, opt)
+                    assert (opt in text) != bool(getattr(p, "hidden", False)), (path, opt)
     api = (site / "api.html").read_text()
     for name in ("rotordrop.simulate", "rotordrop.load_config", "rotordrop.sweep.sweep",
                  "rotordrop.estimate.estimate", "rotordrop.fe.craig_bampton"):
@@ -113,7 +123,8 @@ def site_problems(site: Path) -> tuple[list, list]:
         for what, url in page.links:
             parts = urlsplit(url)
             if parts.scheme in ("http", "https") or url.startswith("//"):
-                if what in ("script.src", "link.href", "img.src"):
+                if what.split(".")[0] in ("script", "link", "img", "iframe", "source", "video", "audio",
+                                          "embed"):
                     external.append((where, url))
                 continue
             if parts.scheme in ("mailto", "data", "javascript"):

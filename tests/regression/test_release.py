@@ -124,6 +124,14 @@ def test_installed_wheel_runs_outside_the_checkout(dist, tmp_path):
     assert Path(where[0]).is_relative_to(venv), where
     assert where[1] == __version__
     pkg = Path(where[0]).parent
+    # The package's data file is read from the installed package: the flexible preset's
+    # finite-element matrices.
+    data = subprocess.run([py, "-c", "import rotordrop.presets.sun2021_flexible as m; "
+                           "print(m.__file__, m.finite_elements().nodes_m.size)"],
+                          capture_output=True, text=True, cwd=work, env=env)
+    assert data.returncode == 0, data.stderr[-2000:]
+    module, n_nodes = data.stdout.split()
+    assert Path(module).is_relative_to(venv) and int(n_nodes) > 2
 
     cmd = [str(venv / "bin" / "rotordrop"), "simulate", "--t-end", "0.05", "--quiet",
            "-o", str(work / "run.nc"), "--summary-json", str(work / "summary.json")]
