@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 
 import rotordrop as rd
 from rotordrop.analysis import plots
-from rotordrop.analysis.summary import out_of_validity
+from rotordrop.analysis.summary import validity_warnings
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
 # sphinx_gallery_capture_repr = ()
@@ -67,7 +67,7 @@ whip = rd.simulate(whip_case)
 # ``transition_time_s`` is the paper's T_t (forward runs only). ``valid_result`` says whether
 # every invariant held (energy balance, contact state against geometry, signs of the
 # dissipation). Whether the bearing model stayed within its range is a separate question:
-# :func:`rotordrop.analysis.summary.out_of_validity` lists each auxiliary bearing that left it,
+# :func:`rotordrop.analysis.summary.validity_warnings` says of each auxiliary bearing that left it,
 # with the time it did.
 
 
@@ -85,9 +85,8 @@ def describe(res):
           f"({s['max_normal_force_over_C']:.3g} x the rated dynamic load C), "
           f"max AB deflection {s['max_radial_deflection_m'] * 1e3:.3g} mm")
     print(f"  valid_result: {s['valid_result']} {s['invalid_reasons'] or ''}")
-    for name, t in out_of_validity(s, res.config):
-        print(f"  warning: {name} left its model's range at t = {t:.4g} s; the forces from "
-              "then on are extrapolations, not predictions")
+    for line in validity_warnings(s, res.config):  # what `rotordrop simulate` prints
+        print(" ", line)
 
 
 describe(forward)

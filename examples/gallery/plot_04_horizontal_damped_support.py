@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 
 import rotordrop as rd
 from rotordrop.analysis import plots
-from rotordrop.analysis.summary import out_of_validity
+from rotordrop.analysis.summary import validity_warnings
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
 # sphinx_gallery_capture_repr = ()
@@ -73,8 +73,8 @@ for name in ("upper", "lower"):
           f"{s[f'{name}_whirl_direction']}")
 print(f"energy dissipated in the mounts' dampers: {s['energy_support_damping_J']:.3g} J, "
       f"in rubbing at the journals: {s['energy_cylinder_friction_J']:.3g} J")
-for name, t in out_of_validity(s, cfg):
-    print(f"warning: {name} left its model's range at t = {t:.4g} s")
+for line in validity_warnings(s, cfg):  # none here: the bearing model is never left
+    print(line)
 
 # %%
 # The rotor comes down about 9 ms after the failure, lands on the bottom of both bearings

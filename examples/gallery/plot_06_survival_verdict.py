@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 
 import rotordrop as rd
 from rotordrop.analysis import plots
-from rotordrop.analysis.summary import out_of_validity
+from rotordrop.analysis.summary import validity_warnings
 from rotordrop.analysis.verdict import verdict_lines
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
@@ -137,9 +137,8 @@ w = worn.summary
 print(f"c_Tf = 2: termination {worn.termination}, whirl {w['whirl_direction']} ({w['whirl_kind']}), "
       f"hottest node {w['hottest_node']}")
 print("\n".join(verdict_lines(w)))
-for name, t in out_of_validity(w, worn.config):
-    print(f"warning: {name} left its model's range at t = {t:.4g} s; its pressures from then on "
-          "are extrapolations, not predictions")
+for line in validity_warnings(w, worn.config):
+    print(line)
 
 fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8.0, 7.0), layout="constrained")
 plots.plot_temperatures(worn, ax=ax1)

@@ -22,7 +22,6 @@ number from each (docs/estimate.md).
 # bearing, not its c_Tf. The case file's ``[record]`` section names the record's columns and
 # units, and :func:`rotordrop.record.read_record` converts them to SI as it reads.
 
-import tomllib
 from pathlib import Path
 
 import matplotlib
@@ -31,7 +30,7 @@ import numpy as np
 
 import rotordrop as rd
 from rotordrop.estimate import estimate, whirl_speed
-from rotordrop.record import RecordSpec, read_record
+from rotordrop.record import read_record, read_record_spec
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
 # sphinx_gallery_capture_repr = ()
@@ -42,8 +41,7 @@ EXAMPLES = next(p for p in (Path(".."), Path("examples")) if (p / "record_machin
 CASE = EXAMPLES / "record_machine.toml"
 
 cfg = rd.load_config(CASE)
-with CASE.open("rb") as f:
-    spec = RecordSpec.model_validate(tomllib.load(f)["record"])
+spec = read_record_spec(CASE)  # the case file's [record] section: the record's column names
 record = read_record(EXAMPLES / "record_sun2021_ctf0.2.parquet", spec)
 print(f"machine: {cfg.case_name}")
 print(f"record: {record.time_s.size} samples at {record.rate_hz:g} Hz over "

@@ -205,6 +205,16 @@ def _convert(values: np.ndarray, unit: str, target: str, what: str) -> np.ndarra
     return np.asarray(values, dtype=float) * factor
 
 
+def read_record_spec(case: str | Path) -> RecordSpec | None:
+    """The ``[record]`` section of a case file (how its record's columns are named and in which
+    units), or None where the file has none. A file that cannot be read raises
+    :class:`rotordrop.ConfigError`, a bad section ``ValueError`` naming the field."""
+    from .casefile import read_case_file, split_study_sections
+
+    _, study = split_study_sections(read_case_file(Path(case)))
+    return RecordSpec.model_validate(study["record"]) if "record" in study else None
+
+
 def read_record(path: str | Path, spec: RecordSpec | None = None) -> Record:
     """A record from a CSV, Parquet or NetCDF file (by its suffix), its columns named by
     ``spec`` (rotordrop's own names without). A rotordrop run file is a record too: its ``x``,

@@ -144,3 +144,23 @@ def test_the_optional_channels_are_read_converted_and_used(run, tmp_path):
     ex.ring_speed_rad_s["lowr"] = ex.ring_speed_rad_s.pop("upper")
     with pytest.raises(ValueError, match="inner-ring speed at lowr: no such station"):
         estimate(ex, cfg)
+
+
+def test_a_case_files_record_section_is_read_as_the_cli_reads_it(tmp_path):
+    from pathlib import Path
+
+    from rotordrop.record import read_record_spec
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    spec = read_record_spec(examples / "record_machine.toml")
+    assert spec.time == "time_s" and spec.noise_m == 2e-6
+    assert [(p.station, p.x, p.y) for p in spec.planes] == [("upper", "x_upper_m", "y_upper_m")]
+    rec = read_record(examples / "record_sun2021_ctf0.2.parquet", spec)
+    assert list(rec.planes) == ["upper"]
+    assert read_record_spec(examples / "sun2021_ctf0.4.toml") is None  # no [record] section
+    bad = tmp_path / "bad.toml"
+    bad.write_text('schema_version = 2\npreset = "sun2021"\n[record]\nnoise_m = -1.0\n')
+    with pytest.raises(ValueError, match="noise_m"):
+        read_record_spec(bad)
+    with pytest.raises(rd.ConfigError):
+        read_record_spec(tmp_path / "missing.toml")

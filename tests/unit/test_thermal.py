@@ -248,7 +248,7 @@ def test_a_clearance_grown_shut_is_out_of_the_model_range_with_its_time():
     assert 0.0 < s["first_out_of_validity_s"] <= t_closed + 1e-3
     assert s["clearance_closed_s"] == t_closed
     from rotordrop.analysis.report import run_report_html
-    from rotordrop.cli.simulate import validity_warnings
+    from rotordrop.analysis.summary import validity_warnings
 
     lines = validity_warnings(s, res.config)
     assert any(f"clearance grew shut at t = {t_closed:.4g} s" in ln for ln in lines), lines

@@ -40,6 +40,21 @@ def out_of_validity(summary: dict[str, Any], cfg: Config) -> list[tuple[str, flo
     return out
 
 
+def validity_warnings(summary: dict[str, Any], cfg: Config) -> list[str]:
+    """One warning line per station whose clearance grew shut and per auxiliary bearing whose
+    model was left during the run, with the time it began: the lines the command line prints
+    after a run (and a script may print the same)."""
+    shut = [f"warning: the {st.name} station's clearance grew shut at t = "
+            f"{summary[f'{st.name}_clearance_closed_s']:.4g} s (thermal growth: the journal "
+            "seizes in its bore, which no contact model here describes)"
+            for st in stations(cfg)
+            if math.isfinite(summary.get(f"{st.name}_clearance_closed_s", math.nan))]
+    return shut + [f"warning: {name} left its model's range at t = {t:.4g} s (a rolling element's load "
+            "above its validity contact stress, deflection beyond its geometry, or a clearance grown shut by "
+            "heat); results from then "
+            "on are extrapolations, not predictions" for name, t in out_of_validity(summary, cfg)]
+
+
 def shown_summary(summary: dict[str, Any], cfg: Config) -> dict[str, Any]:
     """The summary as tables show it: a machine of one station shows its metrics once, under
     the bare keys (the summary itself keeps them under the station's name too)."""

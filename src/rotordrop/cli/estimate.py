@@ -198,14 +198,13 @@ def _machine(case: Path | None, preset: str | None, what: str):
     """(the machine's Config, its [record] section's RecordSpec or None), exit 2 on bad input."""
     from ..casefile import ConfigError, read_case_file, split_study_sections
     from ..cases import build_config
-    from ..record import RecordSpec
+    from ..record import read_record_spec
 
     spec = None
     try:
         if case is not None:
-            data, study = split_study_sections(read_case_file(case))
-            if "record" in study:
-                spec = RecordSpec.model_validate(study["record"])
+            data, _ = split_study_sections(read_case_file(case))
+            spec = read_record_spec(case)
             cfg = build_config(data, preset=preset)
         elif preset is not None:
             cfg = build_config({}, preset=preset)

@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import Annotated, Any
 
 import typer
-
-if TYPE_CHECKING:
-    from ..config import Config
 
 from ._app import (
     EXIT_INTERRUPTED,
@@ -38,22 +35,6 @@ def summary_table(summary: dict[str, Any]) -> str:
             text = str(value)
         lines.append(f"  {key:{width}s}  {text}{' ' + unit[0] if unit and text != 'n/a' else ''}")
     return "\n".join(lines)
-
-
-def validity_warnings(summary: dict[str, Any], cfg: Config) -> list[str]:
-    """One warning line per AB whose bearing model was left during the run."""
-    from ..analysis.summary import out_of_validity
-    from ..config import stations
-
-    shut = [f"warning: the {st.name} station's clearance grew shut at t = "
-            f"{summary[f'{st.name}_clearance_closed_s']:.4g} s (thermal growth: the journal "
-            "seizes in its bore, which no contact model here describes)"
-            for st in stations(cfg)
-            if math.isfinite(summary.get(f"{st.name}_clearance_closed_s", math.nan))]
-    return shut + [f"warning: {name} left its model's range at t = {t:.4g} s (a rolling element's load "
-            "above its validity contact stress, deflection beyond its geometry, or a clearance grown shut by "
-            "heat); results from then "
-            "on are extrapolations, not predictions" for name, t in out_of_validity(summary, cfg)]
 
 
 def resolve_case(case: Path | None, preset: str | None, sets: list[str] | None,
@@ -133,6 +114,8 @@ def simulate(
         typer.echo(summary_table(shown_summary(res.summary, res.config)))
         if output is not None:
             typer.echo(f"run file: {output}")
+    from ..analysis.summary import validity_warnings
+
     for line in validity_warnings(res.summary, res.config):
         typer.echo(line, err=True)
     from ..analysis.verdict import verdict_lines
