@@ -9,7 +9,6 @@ nothing from the network (MathJax is served from the site itself).
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -30,7 +29,6 @@ version = release = __version__
 extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
-    "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "sphinx_gallery.gen_gallery",
     "sphinx-mathjax-offline",  # MathJax 3 copied into the site: the pages render offline
@@ -52,7 +50,6 @@ suppress_warnings = ["myst.header"]  # pages start at "#", subsections skip leve
 autodoc_typehints = "description"
 autodoc_member_order = "bysource"
 autodoc_default_options = {"undoc-members": False, "show-inheritance": False}
-autosummary_generate = False
 
 # A cross-reference that finds no target is a warning, hence an error under -W; the names
 # ignored are outside this package (numpy, pandas, xarray, pydantic, matplotlib, the standard
@@ -95,7 +92,6 @@ sphinx_gallery_conf = {
     "matplotlib_animations": False,
     "image_scrapers": ("matplotlib",),
     "reset_modules": ("matplotlib",),
-    "capture_repr": ("_repr_html_", "__repr__"),
+    # The plot functions return their Axes: a cell's last value is not shown as text.
+    "capture_repr": (),
 }
-if os.environ.get("ROTORDROP_DOCS_NO_GALLERY"):  # a quick look at the text pages only
-    sphinx_gallery_conf["plot_gallery"] = "False"

@@ -57,8 +57,7 @@ def _page(path, cmd, ctx) -> str:
         lines.append("")
     if hasattr(cmd, "list_commands"):
         lines += ["## Commands", "", "```{toctree}", ":maxdepth: 1", ""]
-        lines += ["-".join((*sub_path, )) for sub_path, _, _ in _commands(cmd, ctx, path)
-                  if len(sub_path) == len(path) + 1]
+        lines += ["-".join(sub) for sub, _, _ in _commands(cmd, ctx, path) if len(sub) == len(path) + 1]
         lines += ["```", ""]
     return "\n".join(lines)
 

@@ -33,7 +33,6 @@ from rotordrop.analysis import plots
 from rotordrop.analysis.summary import validity_warnings
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 CTF = "machine.stations.upper.bearing.friction_torque_coefficient"
 SHORT = {"stop.t_end_s": 3.0, "analysis.force_windows_s": [[0.0, 0.5], [0.5, 3.0]]}

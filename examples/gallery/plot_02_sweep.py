@@ -37,7 +37,6 @@ from rotordrop.analysis import plots
 from rotordrop.sweep import SweepSpec, load_sweep_table, sweep
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 # The key the study tables and figures use for c_Tf (a case of at most two stations also
 # takes it in Python and on the command line).

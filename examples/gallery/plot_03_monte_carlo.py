@@ -39,7 +39,6 @@ from rotordrop.analysis.stats import backward_probability, clopper_pearson
 from rotordrop.sweep import SweepSpec, sweep
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 CTF = "auxiliary_bearing.friction_torque_coefficient"  # the study tables' key for c_Tf
 

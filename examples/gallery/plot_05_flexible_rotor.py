@@ -33,7 +33,6 @@ from rotordrop.analysis import plots
 from rotordrop.analysis.shaft import node_displacements
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 cfg0 = rd.load_preset("sun2021_flexible")
 rotor = fe.load(cfg0.machine.rotor.finite_elements)

@@ -32,7 +32,6 @@ from rotordrop.analysis.summary import validity_warnings
 from rotordrop.analysis.verdict import verdict_lines
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 # sphinx-gallery runs an example in its own folder, examples/gallery/; the case files lie in
 # the folder above (the second entry lets the script run from the repository's root too).

@@ -33,7 +33,6 @@ from rotordrop.estimate import estimate, whirl_speed
 from rotordrop.record import read_record, read_record_spec
 
 matplotlib.use("Agg")  # no window when run as a script (sphinx-gallery does the same)
-# sphinx_gallery_capture_repr = ()
 
 # sphinx-gallery runs an example in its own folder, examples/gallery/; the record and its case
 # lie in the folder above (the second entry lets the script run from the repository's root).

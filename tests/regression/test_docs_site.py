@@ -14,6 +14,7 @@ import re
 import shutil
 import subprocess
 import sys
+import warnings
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
@@ -50,17 +51,16 @@ def _parse(path: Path) -> _Page:
     return page
 
 
-OFFLINE: dict[str, bool] = {}
-
-
 def _offline() -> list[str]:
     """A prefix that runs a command with no network at all (a private network namespace, which
-    root may make), so that the build shows it needs none; empty where that is not possible
-    (``test_the_build_ran_without_a_network`` then says so, as a skip)."""
+    root may make), so that the build shows it needs none. Where that is not possible the build
+    runs with the network reachable, and a warning in the test summary says so."""
     probe = ["unshare", "-n", "true"]
-    OFFLINE["done"] = bool(shutil.which("unshare")) and subprocess.run(
-        probe, capture_output=True).returncode == 0
-    return ["unshare", "-n"] if OFFLINE["done"] else []
+    if shutil.which("unshare") and subprocess.run(probe, capture_output=True).returncode == 0:
+        return ["unshare", "-n"]
+    warnings.warn("no network namespace could be made here: the site is built with the network "
+                  "reachable (its pages are still checked to fetch nothing from outside)", stacklevel=2)
+    return []
 
 
 @pytest.fixture(scope="module")
@@ -71,12 +71,6 @@ def site(tmp_path_factory) -> Path:
                            cwd=ROOT, timeout=900)
     assert build.returncode == 0, (build.stdout + build.stderr)[-4000:]
     return out
-
-
-def test_the_build_ran_without_a_network(site):
-    if not OFFLINE["done"]:
-        pytest.skip("no network namespace could be made here: the site was built with the network "
-                    "reachable (its pages are still checked to fetch nothing from outside)")
 
 
 def test_pages_and_generated_references(site):

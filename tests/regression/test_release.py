@@ -18,6 +18,7 @@ import subprocess
 import sys
 import sysconfig
 import tarfile
+import warnings
 import zipfile
 from pathlib import Path
 
@@ -136,7 +137,9 @@ def test_installed_wheel_runs_outside_the_checkout(dist, tmp_path):
     cmd = [str(venv / "bin" / "rotordrop"), "simulate", "--t-end", "0.05", "--quiet",
            "-o", str(work / "run.nc"), "--summary-json", str(work / "summary.json")]
     prefix = _read_only(pkg)
-    READ_ONLY_CHECKED["done"] = prefix is not None
+    if prefix is None:
+        warnings.warn("could not make the installed package read-only here (root without unshare -m): "
+                      "the cache's fallback to the user's folder is not checked", stacklevel=1)
     checkout_caches = _caches(ROOT / "src")
     run = subprocess.run([*(prefix or []), *cmd], capture_output=True, text=True, cwd=work, env=env,
                          timeout=600)
@@ -160,19 +163,5 @@ def test_installed_wheel_runs_outside_the_checkout(dist, tmp_path):
     assert _caches(ROOT / "src") == checkout_caches  # nothing compiled into the checkout
 
 
-READ_ONLY_CHECKED: dict[str, bool] = {}
-
-
 def _caches(folder: Path) -> dict[str, float]:
     return {str(p): p.stat().st_mtime for p in folder.rglob("*.nbi")}
-
-
-def test_the_read_only_install_was_checked():
-    """Says so, as a skip, where the run above could not make the package's folder read-only
-    (neither a user without write access nor a private mount namespace), so that a silently
-    weaker check shows in the test summary."""
-    if "done" not in READ_ONLY_CHECKED:
-        pytest.skip("the installed-wheel test did not run")
-    if not READ_ONLY_CHECKED["done"]:
-        pytest.skip("could not make the installed package read-only here (root without unshare -m): "
-                    "the cache's fallback to the user's folder was not checked")
