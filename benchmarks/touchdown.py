@@ -22,6 +22,7 @@ from rotordrop.touchdown.pack import (
     initial_state,
     pack_parameters,
     python_rhs,
+    step_policy,
 )
 
 
@@ -87,7 +88,7 @@ def main() -> None:
     atol = absolute_tolerances(win)
     t0 = time.perf_counter()
     sol = solve_ivp(f, (0.0, 0.05), y0, method="RK45", rtol=win.solver.rtol, atol=atol,
-                    max_step=win.solver.max_step_contact_s)
+                    max_step=step_policy(win)[1])
     t_scipy = time.perf_counter() - t0
 
     # Model B beside model A: its own preset (two ABs, free centre of mass) and model A's

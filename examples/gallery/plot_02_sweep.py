@@ -105,7 +105,7 @@ print(f"forward up to c_Tf = {forward.max():g}, backward from c_Tf = {backward.m
 #
 # The edge between 0.5 and 0.6 belongs to this one touchdown state. Between forward and
 # backward whirl lies a band where the outcome turns on the state at touchdown: over eight
-# perturbed touchdowns, ``sun2021`` whirls backward from c_Tf = 0.372 on (docs/estimate.md).
+# perturbed touchdowns, ``sun2021`` whirls backward from c_Tf = 0.547 on (docs/estimate.md).
 # :doc:`plot_03_monte_carlo` asks that question with random touchdowns.
 
 # %%

@@ -24,6 +24,7 @@ from .config import (
     flatten_dotted,
     get_dotted,
     set_dotted,
+    with_pre_spin_frame_policy,
 )
 from .config_v1 import SCHEMA_VERSION_1, ConfigV1, upgrade
 from .units import UnitError, convert_tree, si_unit_of, to_si
@@ -271,7 +272,9 @@ def _validate(model: type[BaseModel], data: dict[str, Any]):
 
 def config_from_data(data: dict[str, Any]) -> Config:
     """A validated case from complete content in either schema (a run file's or a study's
-    stored case, a preset's parameters): schema 1 is checked in its own keys and upgraded."""
+    stored case, a preset's parameters): schema 1 is checked in its own keys and upgraded. A
+    stored case from before the spin frame is given the inertial frame it ran in."""
+    data = with_pre_spin_frame_policy(data)
     if case_schema_version(data) == SCHEMA_VERSION_1:
         return _validate(Config, upgrade(_validate(ConfigV1, data)))
     return _validate(Config, data)

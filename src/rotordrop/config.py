@@ -813,7 +813,13 @@ class InitialStateConfig(_Section):
 
 
 class SolverConfig(_Section):
-    """Dormand-Prince 5(4) settings and the stick-slip numerics (model.md §6.2, §8)."""
+    """Dormand-Prince 5(4) settings and the stick-slip numerics (model.md §6.2, §8).
+
+    The step caps in contact follow the frame unless set (``touchdown.pack.step_policy``):
+    turning with the spin, a synchronous whirl is steady and the error control takes steps of
+    about 0.45 ms, which the inertial frame's caps (0.1 ms, a tenth of the contact period) would
+    cut short, so the spin frame's are 1 ms and half the period (docs/architecture.md, The
+    integrator). :data:`PRE_SPIN_FRAME_SOLVER` is the policy of every rotordrop before it."""
 
     rtol: float = Field(default=1e-6, gt=1e-13, lt=1e-1)
     atol_position_m: float = Field(default=1e-10, gt=0.0)
@@ -822,10 +828,12 @@ class SolverConfig(_Section):
     atol_speed_rad_s: float = Field(default=1e-5, gt=0.0)
     first_step_s: float = Field(default=1e-6, gt=0.0)
     max_step_free_s: float = Field(default=1e-4, gt=0.0, description="max step without contact")
-    max_step_contact_s: float = Field(default=1e-4, gt=0.0, description="max step in contact")
-    contact_period_fraction: float = Field(
-        default=0.1, gt=0.0, le=1.0, description="max step in contact / 2π√(M_e/k_lin)"
-    )
+    max_step_contact_s: float | None = Field(
+        default=None, gt=0.0, description="max step in contact; None: 1e-3 s in the spin frame, "
+        "1e-4 s in the inertial one")
+    contact_period_fraction: float | None = Field(
+        default=None, gt=0.0, le=1.0, description="max step in contact / 2π√(M_e/k_lin); None: "
+        "0.5 in the spin frame, 0.1 in the inertial one")
     min_step_s: float = Field(default=1e-14, gt=0.0)
     max_steps: int = Field(default=20_000_000, ge=1)
     stick_hysteresis: float = Field(
@@ -837,6 +845,39 @@ class SolverConfig(_Section):
     baumgarte_time_s: float = Field(
         default=1e-3, gt=0.0, description="τ_B of the stick drift correction (§6.2)"
     )
+    frame: Literal["auto", "spin", "inertial"] = Field(
+        default="auto", description="coordinates each step is taken in: 'spin' turns with "
+        "the rotor's spin (a synchronous whirl is then steady, and the steps long), 'inertial' "
+        "does not, 'auto' is 'spin' for a rigid rotor with gravity along its spin axis and "
+        "'inertial' otherwise (a rotor resting at the bottom of its AB is steady there; a "
+        "flexible rotor's lateral motion is in its modes, which do not turn); the results "
+        "agree to the tolerances (docs/architecture.md, The integrator)")
+
+
+# The step policy of every rotordrop before the spin frame (a stored case that has no
+# ``solver.frame`` ran with it): steps in the inertial frame, capped in contact at 0.1 ms and a
+# tenth of the contact period. With it a run gives the numbers of those versions bit for bit.
+PRE_SPIN_FRAME_SOLVER: dict[str, Any] = {
+    "frame": "inertial", "max_step_contact_s": 1e-4, "contact_period_fraction": 0.1}
+
+
+# The solver section's keys when ``frame`` was added: every stored dump of then has them all.
+_SOLVER_FIELDS_BEFORE_THE_FRAME = (
+    "rtol", "atol_position_m", "atol_velocity_m_s", "atol_angle_rad", "atol_speed_rad_s",
+    "first_step_s", "max_step_free_s", "max_step_contact_s", "contact_period_fraction",
+    "min_step_s", "max_steps", "stick_hysteresis", "stick_velocity_m_s", "baumgarte_time_s")
+
+
+def with_pre_spin_frame_policy(data: dict[str, Any]) -> dict[str, Any]:
+    """A stored case (a full dump: its solver section states every setting) written before
+    ``solver.frame`` existed, with the frame it was integrated in, the inertial one; any other
+    content unchanged. Its caps are stated in it already."""
+    solver = data.get("solver")
+    if not isinstance(solver, dict) or "frame" in solver:
+        return data
+    if not set(_SOLVER_FIELDS_BEFORE_THE_FRAME) <= set(solver):
+        return data  # a sparse case (a preset's parameters): today's defaults apply
+    return {**data, "solver": {**solver, "frame": PRE_SPIN_FRAME_SOLVER["frame"]}}
 
 
 class OutputConfig(_Section):

@@ -2,13 +2,16 @@
 
     .venv/bin/python -m tests.regression.pinned
 
-and review the diff of tests/regression/data/*.json before committing it.
+and review the diff of tests/regression/data/*.json before committing it. The
+``*_pre_spin_frame.json`` files are not regenerated: they hold what the integrator gave before
+the spin frame, which its inertial frame must still give bit for bit.
 """
 
 import json
 from pathlib import Path
 
 import rotordrop as rd
+from rotordrop.config import PRE_SPIN_FRAME_SOLVER
 
 DATA = Path(__file__).parent / "data"
 CASES = {
@@ -22,8 +25,11 @@ INT_KEYS = ("n_radial_contacts", "n_axial_contacts")
 COST_KEYS = ("n_steps_accepted", "n_steps_rejected", "n_events")
 
 
-def run(name: str) -> dict:
-    res = rd.simulate(rd.load_preset("sun2021").with_overrides(CASES[name]))
+PRE_SPIN_FRAME = {f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()}
+
+
+def run(name: str, policy: dict | None = None) -> dict:
+    res = rd.simulate(rd.load_preset("sun2021").with_overrides({**CASES[name], **(policy or {})}))
     s = res.summary
     return {"termination": s["termination"], **{k: s[k] for k in FLOAT_KEYS + INT_KEYS + COST_KEYS}}
 

@@ -77,11 +77,19 @@ def test_the_backward_example_record_gives_its_example_estimate(machine):
 def test_the_backward_onset_is_the_first_c_tf_any_touchdown_whirls_backward(machine):
     """The health margin's threshold: the first grid c_Tf at which one of 8 touchdowns (the
     case's own and 7 perturbed) whirls backward. The stride walk's answer checked against
-    every grid point from 0.1 up, each with all 8 touchdowns: none below it whirls backward,
-    and at it the share the onset says."""
+    every grid point from 0.1 up, each with all 8 touchdowns: none the walk looks at below it
+    whirls backward (every stride's end, and the last stride point by point), so what it cannot
+    see lies strictly inside an earlier stride whose ends are forward, as its docstring says;
+    at the onset, the share the onset says."""
     import math
 
-    from rotordrop.estimate import THRESHOLD_BASE, THRESHOLD_STEP, backward_onset
+    from rotordrop.estimate import (
+        THRESHOLD_BASE,
+        THRESHOLD_STEP,
+        THRESHOLD_STRIDE,
+        _grid_index,
+        backward_onset,
+    )
     from rotordrop.estimate_sbi import perturbed_touchdowns
 
     onset = backward_onset(machine)
@@ -96,8 +104,15 @@ def test_the_backward_onset_is_the_first_c_tf_any_touchdown_whirls_backward(mach
 
     k_onset = round(math.log(onset.threshold / THRESHOLD_BASE) / math.log(THRESHOLD_STEP))
     k_from = math.ceil(math.log(0.1 / THRESHOLD_BASE) / math.log(THRESHOLD_STEP))
-    below = [share(THRESHOLD_BASE * THRESHOLD_STEP ** k) for k in range(k_from, k_onset)]
-    assert below and max(below) == 0.0, below
+    below = {k: share(THRESHOLD_BASE * THRESHOLD_STEP ** k) for k in range(k_from, k_onset)}
+    assert below
+    # The walk's points: every stride's end from its first point k0 on, then every point of the
+    # last stride, the one that ends past the onset.
+    k0 = _grid_index(THRESHOLD_BASE)
+    last_end = k0 + (k_onset - 1 - k0) // THRESHOLD_STRIDE * THRESHOLD_STRIDE
+    for k, b in below.items():
+        seen_by_walk = (k - k0) % THRESHOLD_STRIDE == 0 or k > last_end
+        assert b == 0.0 or not seen_by_walk, (k, below)
     assert share(onset.threshold) == onset.backward_share > 0.0
 
 

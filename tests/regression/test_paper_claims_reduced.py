@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import rotordrop as rd
+from rotordrop.config import PRE_SPIN_FRAME_SOLVER
 from rotordrop.sweep import SweepSpec, sweep
 from rotordrop.validation import evaluate_claims
 
@@ -53,3 +54,40 @@ def test_claim_metrics_converge(calibrated, ctf, keys):
     b = summary_row(rd.simulate(base.with_overrides({"solver.rtol": calibrated.solver.rtol / 10})).summary)
     for k in keys:
         assert np.isfinite(a[k]) and a[k] == pytest.approx(b[k], rel=0.01), k
+
+
+# The step policy of rotordrop 0.1.0 before the spin frame: steps in the inertial frame, capped
+# in contact at 0.1 ms and a tenth of the contact period. With it the integrator gives the
+# former results bit for bit, so this compares the claim metrics with the pre-change values.
+PRE_CHANGE_POLICY = {f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()}
+
+
+@pytest.mark.parametrize("variant", ["pre-change policy", "caps / 10"])
+@pytest.mark.parametrize("ctf, keys", [
+    (0.1, ["max_normal_force_early_N", "max_normal_force_by_window_N[0]",
+           "max_normal_force_by_window_N[2]", "whirl_speed_steady_mean_rad_s",
+           "steady_axial_position_m", "n_radial_contacts_early"]),
+    (2.0, ["whirl_speed_at_check_rad_s", "max_radial_deflection_m",
+           "first_time_above_force_threshold_s", "max_normal_force_by_window_N[0]",
+           "steady_axial_position_m"]),
+])
+def test_claim_metrics_hold_under_the_step_policy(calibrated, ctf, keys, variant):
+    """The spin frame and its longer steps move no claim metric by 1 %: neither against the
+    pre-change step policy nor against the new caps divided by ten."""
+    from rotordrop.analysis.table import summary_row
+    from rotordrop.touchdown.pack import step_policy
+
+    frame, h_contact, fraction = step_policy(calibrated)
+    assert frame == "spin"  # the default on this vertical machine
+    other = PRE_CHANGE_POLICY if variant == "pre-change policy" else {
+        "solver.max_step_contact_s": h_contact / 10, "solver.contact_period_fraction": fraction / 10}
+    base = calibrated.with_overrides({CTF: ctf})
+    a = rd.simulate(base)
+    b = rd.simulate(base.with_overrides(other))
+    assert a.is_valid and b.is_valid
+    ra, rb = summary_row(a.summary), summary_row(b.summary)
+    for k in keys:
+        assert np.isfinite(ra[k]) and ra[k] == pytest.approx(rb[k], rel=0.01), (k, ra[k], rb[k])
+    if variant == "pre-change policy" and ctf == 0.1:
+        # The point of the change: a forward whirl in a third of the steps or fewer.
+        assert a.summary["n_steps_accepted"] < b.summary["n_steps_accepted"] / 3

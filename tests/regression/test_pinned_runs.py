@@ -7,7 +7,7 @@ import pytest
 
 import rotordrop as rd
 
-from .pinned import CASES, COST_KEYS, DATA, FLOAT_KEYS, INT_KEYS, run
+from .pinned import CASES, COST_KEYS, DATA, FLOAT_KEYS, INT_KEYS, PRE_SPIN_FRAME, run
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -22,6 +22,15 @@ def test_pinned_summary(name):
     # A change in step control must show up (scipy pins nfev the same way), within 2 %.
     for k in COST_KEYS:
         assert got[k] == pytest.approx(ref[k], rel=0.02, abs=2), k
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_the_pre_spin_frame_policy_gives_the_former_numbers_bit_for_bit(name):
+    """``*_pre_spin_frame.json`` were written by the integrator before the spin frame (24626bf);
+    the inertial frame with the caps of that time is that integrator, to the last bit."""
+    ref = json.loads((DATA / f"{name}_pre_spin_frame.json").read_text())
+    got = run(name, PRE_SPIN_FRAME)
+    assert got == ref
 
 
 def test_summary_converges_when_rtol_is_divided_by_ten():

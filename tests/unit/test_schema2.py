@@ -11,7 +11,7 @@ import pytest
 import rotordrop as rd
 from rotordrop.casefile import ConfigError, config_from_data, config_to_toml
 from rotordrop.cases import build_config
-from rotordrop.config import Config, stations
+from rotordrop.config import PRE_SPIN_FRAME_SOLVER, Config, stations
 from rotordrop.config_v1 import ConfigV1, downgrade, upgrade
 from rotordrop.presets import available_presets
 from rotordrop.sweep.spec import case_id_of
@@ -37,7 +37,9 @@ def test_every_preset_goes_to_schema_2_and_back_unchanged(name):
     assert downgrade(cfg) == v1.model_dump(mode="python")
 
 
-# Ids computed by rotordrop 968aa93 (schema 1): a study begun then resumes today.
+# Ids computed by rotordrop 968aa93 (schema 1): a study begun then resumes today, with the step
+# policy it ran with stated (solver.frame and the caps of before the spin frame).
+PRE = {f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()}
 IDS_BEFORE_SCHEMA_2 = [
     ("sun2021", {}, "d03808a15b76fc09"),
     ("sun2021", {CTF1: 2.0, "stop.t_end_s": 0.3}, "2f5442dddf765b50"),
@@ -51,7 +53,10 @@ IDS_BEFORE_SCHEMA_2 = [
 
 @pytest.mark.parametrize(("name", "over", "case_id"), IDS_BEFORE_SCHEMA_2)
 def test_case_ids_are_those_of_schema_1(name, over, case_id):
-    assert case_id_of(rd.load_preset(name).with_overrides(over)) == case_id
+    # with the step policy of that time: today's default policy is another case
+    cfg = rd.load_preset(name).with_overrides({**PRE, **over})
+    assert case_id_of(cfg) == case_id
+    assert case_id_of(rd.load_preset(name).with_overrides(over)) != case_id
 
 
 def test_the_id_covers_only_what_changes_the_numbers():
@@ -61,7 +66,8 @@ def test_the_id_covers_only_what_changes_the_numbers():
                                 "analysis.final_window_s": 0.1})
     assert case_id_of(same) == case_id_of(base)
     for key, value in [("output.rate_hz", 20_000.0), ("machine.stations.lower.height_m", -0.5),
-                       ("stop.t_end_s", 1.0), ("solver.rtol", 1e-7)]:
+                       ("stop.t_end_s", 1.0), ("solver.rtol", 1e-7), ("solver.frame", "inertial"),
+                       ("solver.max_step_contact_s", 1e-4)]:
         assert case_id_of(base.with_overrides({key: value})) != case_id_of(base), key
 
 
@@ -226,7 +232,7 @@ def test_a_packed_case_still_converts():
     """Packing caches arrays on the bearings; the conversions never compare bearing objects."""
     from rotordrop.touchdown.pack import pack_parameters
 
-    cfg = rd.load_preset("sun2021_b")
+    cfg = rd.load_preset("sun2021_b").with_overrides(PRE)
     pack_parameters(cfg)
     assert case_id_of(cfg) == "5e327949b55b2e04"
     assert cfg.with_overrides({"friction.coefficient": 0.2}).machine.stations[0].mu_s == 0.2

@@ -107,6 +107,10 @@ class Wiring(NamedTuple):
     channel_onset_stat: np.ndarray  # … the statistic counting its onsets
     valid_obs: np.ndarray  # observables that are 1 while a model is in its range of validity
     valid_stat: np.ndarray  # … and the statistic holding the first time each was not
+    # [angle state, x₁, y₁, x₂, y₂, …]: the state whose rate the step's rotating coordinates
+    # follow, and the pairs of states that are the x and y components of one lateral vector
+    # (empty: the model's steps are always taken in the inertial frame)
+    frame: np.ndarray
 
 
 # Slots of Wiring.reads: the smallest mass/stiffness ratio of the contacts (the step cap is a
@@ -114,18 +118,27 @@ class Wiring(NamedTuple):
 R_PERIOD, R_IN_CONTACT, R_IN_TIMED_CONTACT, R_FORCE = range(4)
 
 
-def wiring(*, reads, peak_obs, contact_events, channels, validity) -> Wiring:
+def wiring(*, reads, peak_obs, contact_events, channels, validity, frame=None) -> Wiring:
     """A Wiring from plain sequences; ``channels``: (slot, force, secondary, onset stat) per
-    contact-log channel; ``validity``: (observable, first-invalid statistic) pairs."""
+    contact-log channel; ``validity``: (observable, first-invalid statistic) pairs; ``frame``:
+    (angle state, ((x, y), …)), the spin angle and the lateral vectors' state pairs, or None."""
 
     def arr(values) -> np.ndarray:
         return np.asarray(values, dtype=np.int64).reshape(-1)
 
     ch = np.asarray(channels, dtype=np.int64).reshape(-1, 4)
     va = np.asarray(validity, dtype=np.int64).reshape(-1, 2)
+    fr = np.zeros(0, dtype=np.int64)
+    if frame is not None:
+        angle, pairs = frame
+        pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+        flat = [int(angle), *pairs.ravel().tolist()]
+        if len(set(flat)) != len(flat) or min(flat) < 0:
+            raise ValueError(f"wiring: frame {frame!r} must name distinct, non-negative states")
+        fr = np.asarray(flat, dtype=np.int64)
     return Wiring(
         arr(reads), arr(peak_obs), arr(contact_events), ch[:, 0].copy(), ch[:, 1].copy(),
-        ch[:, 2].copy(), ch[:, 3].copy(), va[:, 0].copy(), va[:, 1].copy(),
+        ch[:, 2].copy(), ch[:, 3].copy(), va[:, 0].copy(), va[:, 1].copy(), fr,
     )
 
 
@@ -280,10 +293,10 @@ def bind(tag: ModelTag, wiring: Wiring, *, depends_on: tuple = (), hooks: dict |
         _BOUND[(name, T)] = f
     w_arrays = tuple(np.ascontiguousarray(a, dtype=np.int64) for a in wiring)
     (w_reads, w_peak, w_contact, w_slot, w_force, w_secondary, w_onset, w_valid,
-     w_valid_stat) = w_arrays
+     w_valid_stat, w_frame) = w_arrays
 
     @overload(wiring_of, inline="always")
     def _wiring(model):
         if model == T:
             return lambda model: Wiring(w_reads, w_peak, w_contact, w_slot, w_force, w_secondary,
-                                        w_onset, w_valid, w_valid_stat)
+                                        w_onset, w_valid, w_valid_stat, w_frame)

@@ -1,5 +1,6 @@
 """Dormand & Prince (1980) RK5(4)7M: one step, its error estimate and Shampine's (1986)
-continuous extension (the paper's "RK4(5)", as in MATLAB ``ode45`` and SciPy ``RK45``)."""
+continuous extension (the paper's "RK4(5)", as in MATLAB ``ode45`` and SciPy ``RK45``), in the
+inertial frame or in coordinates turning about the spin axis (``rk_step``)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import numpy as np
 
 from .._jit import njit
 from .buffers import copy_into
-from .contract import rhs
+from .contract import rhs, wiring_of
 
 # Dormand & Prince (1980), RK5(4)7M: nodes, coefficients, fifth-order weights and the error
 # weights b − b̂.
@@ -39,9 +40,29 @@ DP_P = np.array(
 )
 
 
+# The step record ``K`` (N_ROWS × n): the 7 stages, in the step's own coordinates; the derivative
+# at the step's end in the inertial frame (the next step's first stage); the rate of the step's
+# rotating coordinates (ROW_FRAME, first entry; 0 for the inertial frame).
+N_ROWS = 9
+FSAL = 7
+ROW_FRAME = 8
+
+
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
+def _rotate_pairs(fr: np.ndarray, v: np.ndarray, c: float, s: float) -> None:
+    """Turn each lateral pair (x, y) of ``v`` by the angle whose cosine and sine are c, s."""
+    for k in range(1, fr.size, 2):
+        i = fr[k]
+        j = fr[k + 1]
+        a = v[i]
+        b = v[j]
+        v[i] = c * a - s * b
+        v[j] = s * a + c * b
+
+
 @njit(cache=True, borrowed=True, error_model="numpy")
-def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.ndarray) -> None:
-    """Shampine's interpolant at t0 + θh into ``out``."""
+def dense_state(model, y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.ndarray) -> None:
+    """Shampine's interpolant at t0 + θh into ``out`` (in the inertial frame)."""
     t1 = theta
     t2 = theta * theta
     t3 = t2 * theta
@@ -54,20 +75,40 @@ def dense_state(y0: np.ndarray, K: np.ndarray, h: float, theta: float, out: np.n
             if q != 0.0:
                 s += K[k, i] * q
         out[i] = y0[i] + h * s
+    omega = K[ROW_FRAME, 0]
+    if omega != 0.0:
+        phi = omega * theta * h
+        _rotate_pairs(wiring_of(model).frame, out, np.cos(phi), np.sin(phi))
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
 def rk_step(
     model, t: float, y: np.ndarray, f: np.ndarray, h: float, mode: np.ndarray, p: np.ndarray,
     K: np.ndarray, ytmp: np.ndarray, ynew: np.ndarray, o: np.ndarray, work: np.ndarray,
+    omega: float, yf: np.ndarray,
 ) -> None:
-    """One DP5 step: stages in K (K[0] = f), the fifth-order solution in ``ynew``.
+    """One DP5 step: stages in K (K[0] = f), the fifth-order solution in ``ynew``; ``ytmp`` ends
+    holding it in the step's coordinates (what the error's scale is taken from).
 
-    The last stage is evaluated at (t + h, ynew), so ``K[6]`` is the FSAL derivative and ``o``
-    holds the observables at the new point.
+    With ``omega`` ≠ 0 the step is taken in coordinates that coincide with the inertial ones at
+    t and turn at the rate ``omega`` (rad/s) about the spin axis: z = R(−ω(τ − t)) y on each
+    lateral pair of ``wiring_of(model).frame``, so ż = R(−ω(τ − t)) f − ω J z. This is an exact
+    change of variables, for any model and any ω; it is chosen because a whirl synchronous with
+    the spin is a fixed point in it, where the error estimate lets the steps grow. ``yf`` is
+    scratch for the stages' points in the inertial frame.
+
+    The last stage is evaluated at (t + h, ynew): ``K[FSAL]`` holds the inertial derivative there
+    and ``o`` the observables.
     """
     n = y.size
+    fr = wiring_of(model).frame
+    rotating = omega != 0.0
     copy_into(K[0], f)
+    if rotating:
+        for k in range(1, fr.size, 2):
+            K[0, fr[k]] += omega * y[fr[k + 1]]
+            K[0, fr[k + 1]] -= omega * y[fr[k]]
+    K[ROW_FRAME, 0] = omega
     for s in range(1, 7):
         # The stage's coefficients, once per stage (the entries from the s-th on are 0).
         a0 = DP_A[s, 0]
@@ -91,9 +132,32 @@ def rk_step(
             if a5 != 0.0:
                 acc += a5 * K[5, i]
             ytmp[i] = y[i] + h * acc
+        dst = K[FSAL] if s == 6 else K[s]
+        if not rotating:
+            if s == 6:
+                copy_into(ynew, ytmp)
+            rhs(model, t + DP_C[s] * h, ytmp, mode, p, dst, o, work)
+            continue
+        phi = omega * DP_C[s] * h
+        c = np.cos(phi)
+        sn = np.sin(phi)
+        copy_into(yf, ytmp)
+        _rotate_pairs(fr, yf, c, sn)
         if s == 6:
-            copy_into(ynew, ytmp)
-        rhs(model, t + DP_C[s] * h, ytmp, mode, p, K[s], o, work)
+            copy_into(ynew, yf)
+        rhs(model, t + DP_C[s] * h, yf, mode, p, dst, o, work)
+        if s == 6:
+            copy_into(K[6], dst)
+        # The stage's derivative in the step's coordinates: R(−φ) f − ω J z.
+        for k in range(1, fr.size, 2):
+            i = fr[k]
+            j = fr[k + 1]
+            a = K[s, i]
+            b = K[s, j]
+            K[s, i] = c * a + sn * b + omega * ytmp[j]
+            K[s, j] = -sn * a + c * b - omega * ytmp[i]
+    if not rotating:
+        copy_into(K[6], K[FSAL])
 
 
 @njit(cache=True, borrowed=True, error_model="numpy", inline="always")

@@ -52,7 +52,7 @@ from .contract import (
     turn_slip,
     wiring_of,
 )
-from .dopri import dense_state, error_norm, rk_step
+from .dopri import FSAL, N_ROWS, dense_state, error_norm, rk_step
 from .layout import (
     PTR_BASE,
     PTR_LOG_BASE,
@@ -85,6 +85,7 @@ from .layout import (
     SV_FLOOR,
     SV_FLOOR_STATE,
     SV_FRAC,
+    SV_FRAME,
     SV_HMAX_CONTACT,
     SV_HMAX_FREE,
     SV_HMIN,
@@ -146,6 +147,12 @@ class PeakMemory(NamedTuple):
     s: np.ndarray
 
 
+def peak_memory(n_state: int, mode: np.ndarray, n_peak: int) -> PeakMemory:
+    """An empty memory of the last accepted step for a state of ``n_state`` values."""
+    return PeakMemory(np.zeros(n_state), np.zeros((N_ROWS, n_state)), np.zeros_like(mode),
+                      np.zeros(4 + 2 * n_peak))
+
+
 @njit(cache=True, borrowed=True, error_model="numpy")
 def _write_outputs(
     model, peak_obs: np.ndarray, t0: float, t1: float, h: float, y: np.ndarray, K: np.ndarray,
@@ -169,7 +176,7 @@ def _write_outputs(
             stats[ST_STATUS] = STATUS_OUTPUT
             break
         theta = (ts - t0) / h if h > 0.0 else 0.0
-        dense_state(y, K, h, theta, ys)
+        dense_state(model, y, K, h, theta, ys)
         rhs(model, ts, ys, mode, p, dys, os, work)
         stats[ST_RHS] += 1.0
         copy_into(out_y[k], ys)
@@ -267,6 +274,7 @@ class Scratch(NamedTuple):
     v_loc: np.ndarray
     tq: np.ndarray
     vq: np.ndarray
+    yf: np.ndarray  # a stage's point in the inertial frame (rotating steps)
 
 
 @njit(cache=True, error_model="numpy")
@@ -286,13 +294,13 @@ def integrate(
     n_peak = wiring_of(model).peak_obs.size
     n_q = 4 + PEAK_REFINE * n_peak
     sc = Scratch(
-        np.empty((7, n)), np.zeros((7, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+        np.empty((N_ROWS, n)), np.zeros((N_ROWS, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
         np.empty(n), np.empty(n),
         # zeros: a model leaves the observables it lacks untouched
         np.zeros(n_o), np.zeros(n_o), np.zeros(n_o),
         np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g), np.empty(n_g),
         np.empty(n_peak), np.empty(n_peak), np.empty(n_peak), np.empty(n_q),
-        np.empty((n_q, n_peak)),
+        np.empty((n_q, n_peak)), np.empty(n),
     )
     return _advance(model, t, t_return, t_final, st, p, atol, sv, stats, out, mem, sc)
 
@@ -363,6 +371,9 @@ def _advance(
     v_loc = sc.v_loc
     tq = sc.tq
     vq = sc.vq
+    yf = sc.yf
+    frame = w.frame
+    frame_factor = sv[SV_FRAME]
     event_scales(model, p, scale)
     rtol = sv[SV_RTOL]
     h_min = sv[SV_HMIN]
@@ -402,9 +413,11 @@ def _advance(
             stats[ST_STATUS] = STATUS_UNDERFLOW
             break
 
-        rk_step(model, t, y, f, h, mode, p, K, ytmp, ynew, o_new, work)
+        # The rate of this step's coordinates (0: inertial; a non-finite spin rate is never one).
+        omega = frame_factor * f[frame[0]] if frame_factor != 0.0 and frame.size > 0 else 0.0
+        rk_step(model, t, y, f, h, mode, p, K, ytmp, ynew, o_new, work, omega, yf)
         stats[ST_RHS] += 6.0
-        err = error_norm(K, h, y, ynew, atol, rtol, n_err, tail0, tail1)
+        err = error_norm(K, h, y, ytmp, atol, rtol, n_err, tail0, tail1)
         if not np.isfinite(err):
             stats[ST_REJ] += 1.0
             h *= 0.25
@@ -471,7 +484,7 @@ def _advance(
                 ptr, dt_out, ys, dys, os, work, stats, False,
             )
             # The channels at the event in the step's own mode end this step's peak record.
-            dense_state(y, K, h, theta_first, ys)
+            dense_state(model, y, K, h, theta_first, ys)
             if not have_end:
                 rhs(model, t_ev, ys, mode, p, dys, os, work)
                 stats[ST_RHS] += 1.0
@@ -512,7 +525,7 @@ def _advance(
                     oq, work, stats, tq, vq, clog, cstate,
                 )
             remember_step(n_peak, t, h, 1.0, y, K, mode, v_start, v_end, pk_y, pk_K, pk_mode, pk_s)
-            copy_into(f, K[6])
+            copy_into(f, K[FSAL])
             K, pk_K = pk_K, K  # this step's stages are now the remembered ones
             swapped = not swapped
             dt = h

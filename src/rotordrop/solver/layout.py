@@ -58,11 +58,13 @@ SOLVER_FIELDS: tuple[str, ...] = (
     # states a case appends after a model's own quadratures (a flexible rotor's modes).
     "error_tail_start",
     "error_tail_end",
+    "frame_factor",
 )
 N_SOLVER = len(SOLVER_FIELDS)
 (
     SV_RTOL, SV_HMAX_FREE, SV_HMAX_CONTACT, SV_FRAC, SV_HMIN, SV_MAX_STEPS, SV_OUT_DT, SV_VSTICK,
     SV_N_ERR, SV_F_STOP, SV_STOP_INVALID, SV_FLOOR_STATE, SV_FLOOR, SV_ERR_TAIL0, SV_ERR_TAIL1,
+    SV_FRAME,
 ) = range(N_SOLVER)
 
 # The output buffers are bounded: the kernel writes samples into a buffer of fixed rows and
@@ -88,10 +90,12 @@ def solver_vector(*, rtol: float, h_max_free: float, h_max_contact: float,
                   contact_fraction: float, h_min: float, max_steps: int, output_dt: float,
                   stick_velocity: float, n_error_states: int, force_stop: float,
                   stop_out_of_validity: bool, floor_state: int = -1,
-                  floor_value: float = -np.inf, error_tail: tuple[int, int] = (0, 0)):
+                  floor_value: float = -np.inf, error_tail: tuple[int, int] = (0, 0),
+                  frame_factor: float = 0.0):
     """The solver vector (``SV_*``) from its settings, by name. ``floor_state``: a state (the
     spin speed of a coast-down) whose falling below ``floor_value`` at a step's end ends the
-    run."""
+    run. ``frame_factor``: each step is taken in coordinates rotating at this multiple of the
+    rate of the model's frame angle (``Wiring.frame``); 0 takes them in the inertial frame."""
     v = np.zeros(N_SOLVER)
     v[SV_RTOL] = rtol
     v[SV_HMAX_FREE] = h_max_free
@@ -107,6 +111,7 @@ def solver_vector(*, rtol: float, h_max_free: float, h_max_contact: float,
     v[SV_FLOOR_STATE] = float(floor_state)
     v[SV_FLOOR] = floor_value
     v[SV_ERR_TAIL0], v[SV_ERR_TAIL1] = float(error_tail[0]), float(error_tail[1])
+    v[SV_FRAME] = frame_factor
     return v
 
 

@@ -39,7 +39,7 @@ def locate_event(
         c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
         if not (a < c < b):
             c = 0.5 * (a + b)
-        dense_state(y, K, h, c, ys)
+        dense_state(model, y, K, h, c, ys)
         rhs(model, t + c * h, ys, mode, p, dys, os, work)
         stats[ST_RHS] += 1.0
         events(model, ys, mode, p, os, gs)
@@ -69,7 +69,7 @@ def _minus_contact(
     work: np.ndarray, stats: np.ndarray,
 ) -> float:
     """−g_k at θ on the step's dense output (the grazing search maximises it)."""
-    dense_state(y0, K, h, theta, ys)
+    dense_state(model, y0, K, h, theta, ys)
     rhs(model, t0 + theta * h, ys, mode, p, dys, os, work)
     stats[ST_RHS] += 1.0
     events(model, ys, mode, p, os, gs)

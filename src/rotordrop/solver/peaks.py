@@ -161,10 +161,10 @@ def locate_peaks(
             if v_v - best_v <= PEAK_EXCESS * best_v:
                 break
             if t_v < tb or (t_v == tb and i_best == 1):
-                dense_state(pk_y, pk_K, ha, (t_v - ta) / ha, ys)
+                dense_state(model, pk_y, pk_K, ha, (t_v - ta) / ha, ys)
                 rhs(model, t_v, ys, pk_mode, p, dys, os, work)
             else:
-                dense_state(y, K, h, (t_v - tb) / h, ys)
+                dense_state(model, y, K, h, (t_v - tb) / h, ys)
                 rhs(model, t_v, ys, mode, p, dys, os, work)
             stats[ST_RHS] += 1.0
             tq[n_pts] = t_v

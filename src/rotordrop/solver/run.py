@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .contract import ModelTag
-from .integrator import Output, PeakMemory, State, integrate, start
+from .integrator import Output, State, integrate, peak_memory, start
 from .layout import (
     CS_COUNT,
     CS_LAST_ROW,
@@ -106,7 +106,7 @@ def solve(
         np.zeros((n_out, n_peak)), np.zeros(n_peak), ptr, np.full((log_rows, N_LOG), np.nan),
         cstate,
     )
-    mem = PeakMemory(np.zeros(n), np.zeros((7, n)), np.zeros_like(mode), np.zeros(4 + 2 * n_peak))
+    mem = peak_memory(n, mode, n_peak)
     start(model, 0.0, st, p)
     for ch, slot in enumerate(wiring.channel_slot):
         if slot >= 0 and mode[slot] == 1:

@@ -195,7 +195,9 @@ NOT_IN_CASE_ID_2 = (("output", "progress_segments"), ("output", "in_memory_mb"),
 # left out of the id, so that a case that does not use them keeps the id it had.
 _NEUTRAL = (("stop", "min_spin_speed_rad_s", None), ("machine", "drag", {
     "constant_N_m": 0.0, "linear_N_m_s": 0.0, "quadratic_N_m_s2": 0.0}),
-    ("machine", "drive", {"torque_N_m": 0.0}), ("machine", "amb", None))
+    ("machine", "drive", {"torque_N_m": 0.0}), ("machine", "amb", None),
+    # steps in the inertial frame: the integrator of every study before the spin frame
+    ("solver", "frame", "inertial"))
 
 
 def _drop_neutral_bearing(b: Any) -> None:
@@ -221,6 +223,17 @@ def _drop_neutral(data: dict) -> None:
     _drop_neutral_bearing((data.get("lower_bearing") or {}).get("auxiliary_bearing"))
 
 
+def with_effective_step_policy(data: dict, cfg: Config) -> None:
+    """Put the frame and step caps ``cfg``'s steps are taken with into its dump ``data`` (the
+    settings as resolved, "auto" and unset caps included): two cases that step alike are one
+    case, and one that steps as every rotordrop did before the spin frame keeps its id."""
+    from ..touchdown.pack import step_policy
+
+    frame, h_contact, fraction = step_policy(cfg)
+    solver = data.setdefault("solver", {})
+    solver.update(frame=frame, max_step_contact_s=h_contact, contact_period_fraction=fraction)
+
+
 def case_id_of(cfg: Config) -> str:
     """The hash of what changes a case's numbers. It is taken of the case's schema-1 form where
     it has one (at most two stations): the id a case had before schema 2, so that a study begun
@@ -241,6 +254,7 @@ def case_id_of(cfg: Config) -> str:
             data.pop(section, None)
         else:
             data.get(section, {}).pop(key, None)
+    with_effective_step_policy(data, cfg)
     _drop_neutral(data)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -61,12 +61,16 @@ def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
     """Refuse to resume a folder that holds a different study."""
     m = read_manifest(out)
     from ..casefile import config_from_data
+    from .spec import with_effective_step_policy
 
     try:  # a study begun before schema 2 holds its base case in schema 1
-        old = json.loads(config_from_data(m["base_config"]).model_dump_json())
+        old_cfg = config_from_data(m["base_config"])
+        old = json.loads(old_cfg.model_dump_json())
+        with_effective_step_policy(old, old_cfg)  # the steps it was computed with
     except ValueError:
         old = None
     new = json.loads(base.model_dump_json())
+    with_effective_step_policy(new, base)
     for d in (old, new):
         if d is None:
             continue
@@ -74,8 +78,21 @@ def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
         for key in ("progress_segments", "in_memory_mb", "contact_log"):  # never change a number
             d.get("output", {}).pop(key, None)
     if old != new or m["spec"] != json.loads(spec.model_dump_json()):
-        raise ValueError(f"{out} holds a different study (its base case or sweep spec differ); "
-                         "use another output folder, or the same case and spec to resume")
+        from ..config import flatten_dotted
+
+        keys = []
+        if old is not None:
+            a, b = dict(flatten_dotted(old)), dict(flatten_dotted(new))
+            keys = sorted(k for k in set(a) | set(b) if a.get(k, None) != b.get(k, None))
+        why = f" (the base case differs in {', '.join(keys[:8])})" if keys else ""
+        hint = ""
+        if any(k.startswith("solver.") for k in keys):
+            hint = ("; a study begun before the spin frame resumes with its step policy stated: "
+                    "solver.frame = 'inertial', solver.max_step_contact_s = 1e-4, "
+                    "solver.contact_period_fraction = 0.1")
+        raise ValueError(f"{out} holds a different study (its base case or sweep spec "
+                         f"differ){why}; use another output folder, or the same case and spec to "
+                         f"resume{hint}")
 
 
 def remove_stale_temporaries(out: Path) -> None:

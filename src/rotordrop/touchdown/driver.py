@@ -18,7 +18,7 @@ from ..config_v1 import shown_key
 from ..models import get_model
 from ..models.common import layout as L
 from ..solver import layout as S
-from ..solver.integrator import Output, PeakMemory, State, integrate, is_compiled, start
+from ..solver.integrator import Output, State, integrate, is_compiled, peak_memory, start
 from .output import (
     CHUNK_ROWS,
     LOG_ROWS,
@@ -216,7 +216,7 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
     n_state = y.size
     n_err = n_error_states(cfg)
     # Rows one step can write, and rows a located peak can reach back (two steps).
-    h_max = max(cfg.solver.max_step_free_s, cfg.solver.max_step_contact_s)
+    h_max = max(sv[S.SV_HMAX_FREE], sv[S.SV_HMAX_CONTACT])
     reserve = int(np.ceil(h_max / dt_out)) + 4
     lookback = 2 * reserve
     cap = min(max(CHUNK_ROWS, 4 * (reserve + lookback)), n_out + 1)
@@ -258,12 +258,8 @@ def _run(cfg: Config, sink, progress, interrupt: _DeferredInterrupt):
             cstate[ch, S.CS_PEAK] = abs(o_cur[w.channel_force[ch]])
             cstate[ch, S.CS_QMAX] = abs(o_cur[w.channel_secondary[ch]])
     # The last accepted step (dense output and peak channels) for the peak search.
-    pk_y = np.zeros(n_state)
-    pk_K = np.zeros((7, n_state))
-    pk_mode = np.zeros_like(mode)
-    pk_s = np.zeros(4 + 2 * w.peak_obs.size)
     out = Output(out_y, out_o, out_mode, out_peak, peak, ptr, clog, cstate)
-    mem = PeakMemory(pk_y, pk_K, pk_mode, pk_s)
+    mem = peak_memory(n_state, mode, w.peak_obs.size)
 
     def flush(t_now: float, final: bool = False) -> None:
         """Hand the finished rows to the sink; keep the ones a later peak may still change."""

@@ -123,13 +123,35 @@ def absolute_tolerances(cfg: Config) -> np.ndarray:
     return get_packer(cfg.model).absolute_tolerances(cfg)
 
 
+# The step caps in contact of each frame (solver.max_step_contact_s, .contact_period_fraction,
+# where unset): the inertial frame's are those of every rotordrop before the spin frame.
+STEP_CAPS = {"spin": (1e-3, 0.5), "inertial": (1e-4, 0.1)}
+
+
+def step_policy(cfg: Config) -> tuple[str, float, float]:
+    """(frame, max step in contact [s], contact period fraction) a case's steps are taken with:
+    ``solver.frame`` with "auto" resolved ("spin" for a model that declares ``SPIN_FRAME`` with
+    gravity along the spin axis, else "inertial"), and the caps the case sets or the frame's."""
+    sv = cfg.solver
+    frame = sv.frame
+    if frame == "auto":
+        gx, gy, _ = cfg.machine.gravity_vector_m_s2
+        turns = getattr(get_packer(cfg.model), "SPIN_FRAME", False)
+        frame = "spin" if turns and not (gx or gy) else "inertial"
+    h, fraction = STEP_CAPS[frame]
+    return (frame, h if sv.max_step_contact_s is None else sv.max_step_contact_s,
+            fraction if sv.contact_period_fraction is None else sv.contact_period_fraction)
+
+
 def solver_vector(cfg: Config) -> np.ndarray:
     """The solver's settings and stop rules (``solver.layout.SV_*``)."""
     sv = cfg.solver
+    frame, h_contact, fraction = step_policy(cfg)
     return S.solver_vector(
-        rtol=sv.rtol, h_max_free=sv.max_step_free_s, h_max_contact=sv.max_step_contact_s,
-        contact_fraction=sv.contact_period_fraction, h_min=sv.min_step_s,
+        rtol=sv.rtol, h_max_free=sv.max_step_free_s, h_max_contact=h_contact,
+        contact_fraction=fraction, h_min=sv.min_step_s,
         max_steps=sv.max_steps, output_dt=1.0 / cfg.output.rate_hz,
+        frame_factor=1.0 if frame == "spin" else 0.0,
         stick_velocity=sv.stick_velocity_m_s, n_error_states=n_error_states(cfg),
         force_stop=np.inf if cfg.stop.max_normal_force_N is None else cfg.stop.max_normal_force_N,
         stop_out_of_validity=cfg.stop.stop_out_of_validity,

@@ -21,6 +21,9 @@ if TYPE_CHECKING:
 MODE_FIELDS = LB.MODE_FIELDS_B
 N_ERR = LB.N_ERR_B
 SPIN_STATE = LB.SPIN_STATE
+# solver.frame = "auto" keeps this model inertial: its lateral motion is in the reduced
+# coordinates (the rigid pairs its wiring turns stay zero), which the frame does not turn.
+SPIN_FRAME = False
 STATE_FIELDS = LB.STATE_FIELDS_B  # the fixed part; the reduced coordinates follow
 NODE_TOLERANCE_M = 1e-6  # a station's height must meet a node's within this
 # The rigid body's lateral states, which stay 0 in this model (not written to run files).

@@ -17,6 +17,7 @@ WIRING = wiring(
               (L.MD_AC, L.O_FZ, L.O_QMAX, L.ST_NAC),
               (-1, L.O_FN_K[1], L.O_QMAX_K[1], L.ST_NRC_K[1])),
     validity=((L.O_VALID, L.ST_T_INV),),
+    frame=(L.S_TH, ((L.S_X, L.S_Y), (L.S_VX, L.S_VY))),
 )
 TAG = ModelTag("rigid_3dof")
 bind(TAG, WIRING, rhs=evaluate, events=event_values, event_rates=contact_event_rates,

@@ -17,6 +17,9 @@ STATE_FIELDS = L.STATE_FIELDS
 MODE_FIELDS = L.MODE_FIELDS
 N_ERR = L.N_ERR
 SPIN_STATE = L.S_OM  # the state a coast-down's stop watches
+# solver.frame = "auto" turns this model's steps with the spin where gravity is along it: its
+# wiring names the lateral pairs that carry its whirl.
+SPIN_FRAME = True
 
 
 def state_fields(cfg: Config) -> tuple[tuple[str, str, str], ...]:

@@ -19,6 +19,11 @@ WIRING = wiring(
               *((LB.MB_RC_K[k], L.O_FN_K[k], L.O_QMAX_K[k], L.ST_NRC_K[k])
                 for k in range(1, LB.N_ST))),
     validity=tuple((L.O_VALID_K[k], L.ST_T_INV_K[k]) for k in range(LB.N_ST)),
+    frame=(LB.B_TH, ((LB.B_X0, LB.B_Y0), (LB.B_PX, LB.B_PY), (LB.B_VX0, LB.B_VY0),
+                     (LB.B_WX, LB.B_WY),
+                     *((LB.B_SX_K[k], LB.B_SY_K[k]) for k in range(LB.N_ST)),
+                     *((LB.B_SVX_K[k], LB.B_SVY_K[k]) for k in range(LB.N_ST)),
+                     *zip(LB.B_QX_J, LB.B_QY_J, strict=True))),
 )
 TAG = ModelTag("rigid_5dof")
 bind(TAG, WIRING, rhs=evaluate_b, events=event_values_b, event_rates=contact_event_rates_b,

@@ -19,6 +19,9 @@ STATE_FIELDS = LB.STATE_FIELDS_B
 MODE_FIELDS = LB.MODE_FIELDS_B
 N_ERR = LB.N_ERR_B
 SPIN_STATE = LB.SPIN_STATE
+# solver.frame = "auto" turns this model's steps with the spin where gravity is along it: its
+# wiring names the lateral pairs that carry its whirl.
+SPIN_FRAME = True
 
 
 def state_fields(cfg: Config) -> tuple[tuple[str, str, str], ...]:
