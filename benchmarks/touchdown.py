@@ -17,12 +17,12 @@ from rotordrop import load_preset, simulate
 from rotordrop.models.common import layout as L
 from rotordrop.models.rigid_3dof.rhs import evaluate
 from rotordrop.touchdown.pack import (
+    STEP_CAPS,
     absolute_tolerances,
     initial_mode,
     initial_state,
     pack_parameters,
     python_rhs,
-    step_policy,
 )
 
 
@@ -88,7 +88,7 @@ def main() -> None:
     atol = absolute_tolerances(win)
     t0 = time.perf_counter()
     sol = solve_ivp(f, (0.0, 0.05), y0, method="RK45", rtol=win.solver.rtol, atol=atol,
-                    max_step=step_policy(win)[1])
+                    max_step=STEP_CAPS["inertial"][0])  # scipy steps in the inertial frame
     t_scipy = time.perf_counter() - t0
 
     # Model B beside model A: its own preset (two ABs, free centre of mass) and model A's

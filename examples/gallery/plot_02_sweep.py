@@ -96,14 +96,15 @@ backward = view[view["whirl"] == "backward"]["c_Tf"]
 print(f"forward up to c_Tf = {forward.max():g}, backward from c_Tf = {backward.min():g}")
 
 # %%
-# On ``sun2021`` every drop up to 0.5 whirls forward and every one from 0.6 on backward:
+# On ``sun2021`` every drop up to 0.4 whirls forward, and from 0.5 on they whirl backward:
 # first as a bouncing backward rub with the ring still turning, then, at 1.5 and 2, as a dry
 # whip with the ring braked, whose forces of several MN lie far outside the bearing model's
-# range (the column "out of range from [s]" says from when). The first-window maximum of the
-# forward and backward-rub drops stays at 9.5–10.8 kN: the first impacts happen before the
-# ring torque has had time to matter.
+# range (the column "out of range from [s]" says from when). The drop at 0.6 is irregular at
+# the check (its mean whirl speed changes sign inside the window), so it runs its 2 s. The
+# first-window maximum of the forward and backward-rub drops stays at 9.5 kN (13 kN for the
+# irregular one): the first impacts happen before the ring torque has had time to matter.
 #
-# The edge between 0.5 and 0.6 belongs to this one touchdown state. Between forward and
+# The edge between 0.4 and 0.5 belongs to this one touchdown state. Between forward and
 # backward whirl lies a band where the outcome turns on the state at touchdown: over eight
 # perturbed touchdowns, ``sun2021`` whirls backward from c_Tf = 0.547 on (docs/estimate.md).
 # :doc:`plot_03_monte_carlo` asks that question with random touchdowns.

@@ -83,11 +83,12 @@ print(f"margin {m['margin']:.4g} ({m['threshold_over_estimate']:.3g} × the esti
 
 # %%
 # The estimate is within 0.02 % of the c_Tf the record was made with, and its interval is
-# ±0.5 %. The machine starts to whirl backward at about 1.9 times that c_Tf: a bearing whose
+# ±0.5 %. The machine starts to whirl backward at about 2.7 times that c_Tf: a bearing whose
 # torque grows by that factor would put the machine into the band of mixed outcomes, where a
 # drop whirls forward or backward depending on its touchdown. The onset is resolved by eight
-# drops per point, so it is the margin's conservative end, not a hard floor: of 300 drops just
-# below it, 3 whirled backward (docs/estimate.md).
+# drops per point, so it is the margin's conservative end, not a hard floor: single drops
+# below it may whirl backward, and the onset itself moves with the integrator's numerics as
+# much as chaotic drops do (docs/estimate.md).
 
 # %%
 # The spin-down and its fit
@@ -132,6 +133,9 @@ ax.annotate("", xy=(m["backward_threshold"], 0.5), xytext=(e["estimate"], 0.5),
             arrowprops={"arrowstyle": "<->", "color": "0.3"})
 ax.text(0.5 * (e["estimate"] + m["backward_threshold"]), 0.6, f"margin {m['margin']:.3g}",
         ha="center", fontsize=9)
-ax.set(xlim=(0.0, 0.5), ylim=(-1.0, 1.0), yticks=[], xlabel="friction torque coefficient c_Tf",
+# wide enough for the estimate's interval and the onset, whatever the record
+onset = m["backward_threshold"] if np.isfinite(m["backward_threshold"]) else 0.0
+x_max = 1.15 * max(e["high"], onset)
+ax.set(xlim=(0.0, x_max), ylim=(-1.0, 1.0), yticks=[], xlabel="friction torque coefficient c_Tf",
        title="health margin")
 ax.legend(fontsize=8, loc="lower right")

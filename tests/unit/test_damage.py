@@ -139,6 +139,45 @@ def test_the_miner_sum_by_hand():
     assert d["damage_impacts"] == pytest.approx(3.0 / (1e6 * z * (1 - g) / 2), rel=1e-12)
 
 
+def test_a_ripple_on_a_held_load_is_no_impact_cycle():
+    """Below RANGE_GATE Q_C a cycle is not counted: a steady ball load with a ripple of 1e-5 Q_C
+    (an integrator's tolerance-level noise) gives no impact damage, while the same ripple on
+    impacts of 0.3 Q_C leaves the impacts' damage as it was."""
+    from rotordrop.analysis.damage import RANGE_GATE
+
+    ab = rd.load_preset("sun2021").machine.stations[0].bearing
+    row = ab.row
+    qc = rating_ball_load(ab.bearing(), ab.rated_dynamic_load_N)
+    rng = np.random.default_rng(0)
+    held = 0.5 * qc + 1e-5 * qc * rng.standard_normal(20_000)
+    d = drop_damage(rainflow(held), 0.0, row, qc)
+    assert d["n_load_cycles"] == 0.0 and d["damage_impacts"] == 0.0
+    assert len(rainflow(held)) > 5_000  # what the count would otherwise have taken at 0.5 Q_C
+    impacts = np.tile([0.0, 0.3 * qc], 50)
+    clean = drop_damage(rainflow(impacts), 0.0, row, qc)
+    noisy = drop_damage(rainflow(impacts + 1e-5 * qc * rng.standard_normal(impacts.size)), 0.0,
+                        row, qc)
+    assert clean["n_load_cycles"] == pytest.approx(noisy["n_load_cycles"])
+    assert noisy["damage_impacts"] == pytest.approx(clean["damage_impacts"], rel=1e-3)
+    # a range just above the gate is an impact cycle
+    step = drop_damage([(1.01 * RANGE_GATE * qc, 0.5 * qc, 1.0)], 0.0, row, qc)
+    assert step["n_load_cycles"] == 1.0
+
+
+def test_the_damage_does_not_follow_the_integrators_frame():
+    """The spin frame and the inertial one (the policy before the spin frame) ripple the steady
+    whirl's ball load differently at the tolerance level; the damage per drop must not see it
+    (ungated, the impacts' damage of this drop was 1.15e-6 against 6.2e-7, 26 515 cycles
+    against 12 914, nearly all of them ripples below 0.1 N)."""
+    from rotordrop.config import PRE_SPIN_FRAME_SOLVER
+
+    cfg = rd.load_preset("sun2021")  # 20 s: the ripple grows in the steady whirl
+    a = rd.simulate(cfg).summary
+    b = rd.simulate(cfg.with_overrides({f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()})).summary
+    for k in ("damage_impacts", "damage_rolling", "n_load_cycles"):
+        assert a[k] == pytest.approx(b[k], rel=0.05), k
+
+
 def test_a_runs_damage_from_its_file_in_one_piece():
     res = rd.simulate(rd.load_preset("sun2021").with_overrides({"stop.t_end_s": 0.5}))
     s, ds = res.summary, res.dataset

@@ -145,6 +145,10 @@ def life_exponent(row) -> float:
     return float(getattr(row, "life_exponent", LIFE_EXPONENT))
 
 
+# The smallest ball-load range counted as an impact cycle, as a fraction of Q_C.
+RANGE_GATE = 1e-3
+
+
 def drop_damage(cycles: np.ndarray | list, rolling_revs_weighted: float,
                 row, qc: float, contact_peaks=()) -> dict[str, Any]:
     """The share of the rating life a drop consumes (Palmgren–Miner), in two parts:
@@ -156,10 +160,16 @@ def drop_damage(cycles: np.ndarray | list, rolling_revs_weighted: float,
       peak, all on one point of the outer race): Σ n (Q_peak/Q_C)^p over the rating's stress
       cycles at a race point, 10⁶ Z (1 − γ)/2 (``row``: one row of the bearing). The contact
       log's contacts, each a cycle 0 → its peak → 0 (``contact_peaks``), are a floor: an output
-      rate too low to resolve the impacts loses their valleys, the log does not.
+      rate too low to resolve the impacts loses their valleys, the log does not. Cycles of a
+      range below ``RANGE_GATE`` Q_C are not impacts and are left out.
     """
     p = life_exponent(row)
     c = np.asarray(cycles, dtype=float).reshape(-1, 3)
+    # A cycle whose range is below the gate is a ripple on a held load, not a stress cycle of
+    # a race point (its over-rolling is the rolling part's): the integrator's tolerance-level
+    # ripple on a steady whirl's ball load, ~0.01–0.1 N on 1.5 kN, would otherwise count
+    # thousands of cycles at the full load (ASTM E1049-85 lets a count omit small ranges).
+    c = c[c[:, 0] >= RANGE_GATE * qc]
     # summed in order, in Python's arithmetic (numpy's pairwise sum and power differ in the
     # last bit)
     impact = sum(n * ((mean + 0.5 * rng) / qc) ** p for rng, mean, n in c.tolist())
