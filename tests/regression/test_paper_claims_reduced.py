@@ -35,17 +35,20 @@ def test_reduced_claim_1_without_monte_carlo(reduced):
     assert "non-backward above 0.5: none" in reduced["1"].measured
 
 
-@pytest.mark.parametrize("ctf, keys", [
-    # The metrics the claims use: claims 4a/4b read the first and the last window; the
-    # middle window of a forward run holds the end of the transient bouncing, which is as
-    # chaotic as any bounce count and is not a claim metric.
+# The metrics the claims use, per c_Tf: claims 4a/4b read the first and the last window; the
+# middle window of a forward run holds the end of the transient bouncing, which is as chaotic
+# as any bounce count and is not a claim metric.
+CLAIM_METRICS = [
     (0.1, ["max_normal_force_early_N", "max_normal_force_by_window_N[0]",
            "max_normal_force_by_window_N[2]", "whirl_speed_steady_mean_rad_s",
            "steady_axial_position_m", "n_radial_contacts_early"]),
     (2.0, ["whirl_speed_at_check_rad_s", "max_radial_deflection_m",
            "first_time_above_force_threshold_s", "max_normal_force_by_window_N[0]",
            "steady_axial_position_m"]),
-])
+]
+
+
+@pytest.mark.parametrize("ctf, keys", CLAIM_METRICS)
 def test_claim_metrics_converge(calibrated, ctf, keys):
     from rotordrop.analysis.table import summary_row
 
@@ -63,14 +66,7 @@ PRE_CHANGE_POLICY = {f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()}
 
 
 @pytest.mark.parametrize("variant", ["pre-change policy", "caps / 10"])
-@pytest.mark.parametrize("ctf, keys", [
-    (0.1, ["max_normal_force_early_N", "max_normal_force_by_window_N[0]",
-           "max_normal_force_by_window_N[2]", "whirl_speed_steady_mean_rad_s",
-           "steady_axial_position_m", "n_radial_contacts_early"]),
-    (2.0, ["whirl_speed_at_check_rad_s", "max_radial_deflection_m",
-           "first_time_above_force_threshold_s", "max_normal_force_by_window_N[0]",
-           "steady_axial_position_m"]),
-])
+@pytest.mark.parametrize("ctf, keys", CLAIM_METRICS)
 def test_claim_metrics_hold_under_the_step_policy(calibrated, ctf, keys, variant):
     """The spin frame and its longer steps move no claim metric by 1 %: neither against the
     pre-change step policy nor against the new caps divided by ten."""

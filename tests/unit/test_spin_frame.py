@@ -16,6 +16,18 @@ KEYS = ("max_normal_force_N", "max_radial_deflection_m", "first_radial_contact_s
         "final_spin_speed_rad_s", "final_inner_ring_speed_rad_s")
 
 
+def _both_frames(cfg):
+    """The case run in each frame, both valid, two integrations (not one twice: the steps
+    differ), their summaries agreeing to 1e-4."""
+    spin = rd.simulate(cfg.with_overrides({"solver.frame": "spin"}))
+    inertial = rd.simulate(cfg.with_overrides({"solver.frame": "inertial"}))
+    assert spin.is_valid and inertial.is_valid
+    assert spin.summary["n_steps_accepted"] != inertial.summary["n_steps_accepted"]
+    for k in KEYS:
+        assert spin.summary[k] == pytest.approx(inertial.summary[k], rel=1e-4), k
+    return spin, inertial
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_spin_frame_agrees_with_the_inertial_frame(seed):
     rng = np.random.default_rng(seed)
@@ -23,13 +35,7 @@ def test_spin_frame_agrees_with_the_inertial_frame(seed):
         **TIGHT, "stop.t_end_s": 0.03,
         "auxiliary_bearing.friction_torque_coefficient": float(rng.uniform(0.05, 2.0)),
         "machine.rotor.unbalance_phase_rad": float(rng.uniform(0.0, 2 * np.pi))})
-    spin = rd.simulate(cfg.with_overrides({"solver.frame": "spin"}))
-    inertial = rd.simulate(cfg.with_overrides({"solver.frame": "inertial"}))
-    assert spin.is_valid and inertial.is_valid
-    # Two integrations, not one twice: the steps differ.
-    assert spin.summary["n_steps_accepted"] != inertial.summary["n_steps_accepted"]
-    for k in KEYS:
-        assert spin.summary[k] == pytest.approx(inertial.summary[k], rel=1e-4), k
+    spin, inertial = _both_frames(cfg)
     assert spin.summary["n_radial_contacts"] == inertial.summary["n_radial_contacts"]
     # The series too, sample by sample: positions to 2e-8 m, 1e-4 of the clearance (the bounces
     # amplify the tolerance-level differences: 0.3-6 nm are seen).
@@ -40,12 +46,7 @@ def test_spin_frame_agrees_with_the_inertial_frame(seed):
 
 def test_model_b_in_the_spin_frame_agrees_with_the_inertial_frame():
     cfg = rd.load_preset("sun2021_b").with_overrides({**TIGHT, "stop.t_end_s": 0.02})
-    spin = rd.simulate(cfg.with_overrides({"solver.frame": "spin"}))
-    inertial = rd.simulate(cfg.with_overrides({"solver.frame": "inertial"}))
-    assert spin.is_valid and inertial.is_valid
-    assert spin.summary["n_steps_accepted"] != inertial.summary["n_steps_accepted"]
-    for k in KEYS:
-        assert spin.summary[k] == pytest.approx(inertial.summary[k], rel=1e-4), k
+    spin, inertial = _both_frames(cfg)
     names = [v for v in ("x", "x0", "tilt_x") if v in spin.dataset]
     assert "x" in names
     for v in names:
