@@ -2,7 +2,7 @@
 a table): accepted and rejected steps, right-hand-side calls and the best wall time of each, for
 model A's forward and backward drops of ``sun2021`` and model B's ``sun2021_b`` (a backward
 rub run 20 s under the dry-whip rule, and c_Tf = 2 to its stop). The inertial rows use the
-inertial frame's own caps (``touchdown.pack.STEP_CAPS``): the policy of rotordrop before the spin
+inertial frame's own caps (``config.STEP_CAPS``): the policy of rotordrop before the spin
 frame.
 
 Run on one core: taskset -c 0 .venv/bin/python benchmarks/frame.py

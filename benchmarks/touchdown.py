@@ -14,10 +14,10 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from rotordrop import load_preset, simulate
+from rotordrop.config import STEP_CAPS
 from rotordrop.models.common import layout as L
 from rotordrop.models.rigid_3dof.rhs import evaluate
 from rotordrop.touchdown.pack import (
-    STEP_CAPS,
     absolute_tolerances,
     initial_mode,
     initial_state,

@@ -854,11 +854,17 @@ class SolverConfig(_Section):
         "agree to the tolerances (docs/architecture.md, The integrator)")
 
 
+# The step caps in contact of each frame, (max step [s], contact period fraction), where a case
+# leaves them unset (``touchdown.pack.step_policy``): the inertial frame's are those of every
+# rotordrop before the spin frame.
+STEP_CAPS: dict[str, tuple[float, float]] = {"spin": (1e-3, 0.5), "inertial": (1e-4, 0.1)}
+
 # The step policy of every rotordrop before the spin frame (a stored case that has no
-# ``solver.frame`` ran with it): steps in the inertial frame, capped in contact at 0.1 ms and a
-# tenth of the contact period. With it a run gives the numbers of those versions bit for bit.
+# ``solver.frame`` ran with it): steps in the inertial frame with its caps. With it a run gives
+# the numbers of those versions bit for bit.
 PRE_SPIN_FRAME_SOLVER: dict[str, Any] = {
-    "frame": "inertial", "max_step_contact_s": 1e-4, "contact_period_fraction": 0.1}
+    "frame": "inertial", "max_step_contact_s": STEP_CAPS["inertial"][0],
+    "contact_period_fraction": STEP_CAPS["inertial"][1]}
 
 
 # The solver section's keys when ``frame`` was added: every stored dump of then has them all.

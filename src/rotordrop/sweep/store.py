@@ -78,7 +78,7 @@ def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
         for key in ("progress_segments", "in_memory_mb", "contact_log"):  # never change a number
             d.get("output", {}).pop(key, None)
     if old != new or m["spec"] != json.loads(spec.model_dump_json()):
-        from ..config import flatten_dotted
+        from ..config import PRE_SPIN_FRAME_SOLVER, flatten_dotted
 
         keys = []
         if old is not None:
@@ -86,10 +86,9 @@ def check_same_study(out: Path, base: Config, spec: SweepSpec) -> None:
             keys = sorted(k for k in set(a) | set(b) if a.get(k, None) != b.get(k, None))
         why = f" (the base case differs in {', '.join(keys[:8])})" if keys else ""
         hint = ""
-        if any(k.startswith("solver.") for k in keys):
-            hint = ("; a study begun before the spin frame resumes with its step policy stated: "
-                    "solver.frame = 'inertial', solver.max_step_contact_s = 1e-4, "
-                    "solver.contact_period_fraction = 0.1")
+        if "solver.frame" in keys:
+            policy = ", ".join(f"solver.{k} = {v!r}" for k, v in PRE_SPIN_FRAME_SOLVER.items())
+            hint = f"; a study begun before the spin frame resumes with its step policy stated: {policy}"
         raise ValueError(f"{out} holds a different study (its base case or sweep spec "
                          f"differ){why}; use another output folder, or the same case and spec to "
                          f"resume{hint}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..config import Config, stations
+from ..config import STEP_CAPS, Config, stations
 from ..config_v1 import shown_key
 from ..models import get_packer
 from ..models.common import layout as L
@@ -121,11 +121,6 @@ def output_plan_problems(cfg: Config) -> list[tuple[str, object, str]]:
 
 def absolute_tolerances(cfg: Config) -> np.ndarray:
     return get_packer(cfg.model).absolute_tolerances(cfg)
-
-
-# The step caps in contact of each frame (solver.max_step_contact_s, .contact_period_fraction,
-# where unset): the inertial frame's are those of every rotordrop before the spin frame.
-STEP_CAPS = {"spin": (1e-3, 0.5), "inertial": (1e-4, 0.1)}
 
 
 def step_policy(cfg: Config) -> tuple[str, float, float]:
