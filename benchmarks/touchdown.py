@@ -26,7 +26,9 @@ from rotordrop.touchdown.pack import (
 )
 
 
-@njit(cache=True)
+# Not cached: numba checks a cached function against its own file only, so after an edit of
+# the kernels a cached loop would time the right-hand side it was first compiled with.
+@njit
 def _rhs_loop(n, y, mode, p):
     dy = np.zeros(y.size)
     o = np.zeros(L.N_OBS)

@@ -860,8 +860,8 @@ class SolverConfig(_Section):
 STEP_CAPS: dict[str, tuple[float, float]] = {"spin": (1e-3, 0.5), "inertial": (1e-4, 0.1)}
 
 # The step policy of every rotordrop before the spin frame (a stored case that has no
-# ``solver.frame`` ran with it): steps in the inertial frame with its caps. With it a run gives
-# the numbers of those versions bit for bit.
+# ``solver.frame`` ran with it): steps in the inertial frame with its caps. With it a run steps
+# as those versions did (its numbers differ from theirs by rounding only: tests/regression pins).
 PRE_SPIN_FRAME_SOLVER: dict[str, Any] = {
     "frame": "inertial", "max_step_contact_s": STEP_CAPS["inertial"][0],
     "contact_period_fraction": STEP_CAPS["inertial"][1]}

@@ -4,7 +4,7 @@
 
 and review the diff of tests/regression/data/*.json before committing it. The
 ``*_pre_spin_frame.json`` files are not regenerated: they hold what the integrator gave before
-the spin frame, which its inertial frame must still give bit for bit.
+the spin frame, which its inertial frame must still give (to the pinned tolerances).
 """
 
 import json

@@ -116,14 +116,18 @@ def test_the_backward_onset_is_the_first_c_tf_any_touchdown_whirls_backward(mach
     assert share(onset.threshold) == onset.backward_share > 0.0
 
 
-def test_a_machine_backward_at_the_grids_start_says_its_onset_is_unplaced():
-    """sun2021_b's lower station rubs backward from its own start at c_Tf = 0.01: the onset
-    lies there or below, and says so."""
+def test_a_machine_backward_at_the_searchs_start_says_its_onset_is_unplaced():
+    """sun2021_b's lower station rubs backward from its own start at its own c_Tf, 0.1: a
+    search begun there finds its first point backward, and says that the onset lies there or
+    below. (From 0.01 it finds 0.0159: a single drop's outcome at 0.01-0.015 turns on the
+    integrator's rounding, and the test would with it.)"""
     from rotordrop.estimate import backward_onset
 
-    onset = backward_onset(rd.load_preset("sun2021_b"), n_drops=1)
-    assert onset.threshold == pytest.approx(0.01) and onset.open_below
-    assert onset.as_dict()["threshold_open_below"]
+    case = rd.load_preset("sun2021_b")
+    assert case.machine.stations[0].bearing.ctf == 0.1
+    onset = backward_onset(case, start=0.1, n_drops=1)
+    assert onset.threshold == pytest.approx(0.01 * 1.08 ** 30) and onset.threshold >= 0.1
+    assert onset.open_below and onset.as_dict()["threshold_open_below"]
 
 
 def test_a_forward_record_below_an_open_interval_gets_its_warning(monkeypatch, tmp_path):

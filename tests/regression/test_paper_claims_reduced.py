@@ -1,11 +1,13 @@
 """A reduced paper-claim study inside ``make test``: few c_Tf points, short horizons, and the
 convergence of the claim metrics on the calibrated preset (rtol / 10 moves them < 1 %)."""
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import rotordrop as rd
-from rotordrop.config import PRE_SPIN_FRAME_SOLVER
 from rotordrop.sweep import SweepSpec, sweep
 from rotordrop.validation import evaluate_claims
 
@@ -59,31 +61,36 @@ def test_claim_metrics_converge(calibrated, ctf, keys):
         assert np.isfinite(a[k]) and a[k] == pytest.approx(b[k], rel=0.01), k
 
 
-# The step policy of rotordrop 0.1.0 before the spin frame: steps in the inertial frame, capped
-# in contact at 0.1 ms and a tenth of the contact period. With it the integrator gives the
-# former results bit for bit, so this compares the claim metrics with the pre-change values.
-PRE_CHANGE_POLICY = {f"solver.{k}": v for k, v in PRE_SPIN_FRAME_SOLVER.items()}
+# The claim metrics as the integrator gave them before the spin frame and the reordered
+# right-hand side (written by 229a1d7 with the step policy of then, config.PRE_SPIN_FRAME_SOLVER,
+# which gave 24626bf's numbers bit for bit). Not regenerated: they are the pre-change values.
+PRE_CHANGE = json.loads((Path(__file__).parent / "data" / "claim_metrics_pre_change.json").read_text())
 
 
-@pytest.mark.parametrize("variant", ["pre-change policy", "caps / 10"])
+@pytest.mark.parametrize("variant", ["pre-change values", "caps / 10"])
 @pytest.mark.parametrize("ctf, keys", CLAIM_METRICS)
 def test_claim_metrics_hold_under_the_step_policy(calibrated, ctf, keys, variant):
-    """The spin frame and its longer steps move no claim metric by 1 %: neither against the
-    pre-change step policy nor against the new caps divided by ten."""
+    """The spin frame, its longer steps and the right-hand side's reordered arithmetic move no
+    claim metric by 1 %: neither against the values before the change nor against the new caps
+    divided by ten."""
     from rotordrop.analysis.table import summary_row
     from rotordrop.touchdown.pack import step_policy
 
     frame, h_contact, fraction = step_policy(calibrated)
     assert frame == "spin"  # the default on this vertical machine
-    other = PRE_CHANGE_POLICY if variant == "pre-change policy" else {
-        "solver.max_step_contact_s": h_contact / 10, "solver.contact_period_fraction": fraction / 10}
     base = calibrated.with_overrides({CTF: ctf})
     a = rd.simulate(base)
-    b = rd.simulate(base.with_overrides(other))
-    assert a.is_valid and b.is_valid
-    ra, rb = summary_row(a.summary), summary_row(b.summary)
+    assert a.is_valid
+    ra = summary_row(a.summary)
+    if variant == "pre-change values":
+        rb = PRE_CHANGE[str(ctf)]
+    else:
+        b = rd.simulate(base.with_overrides({"solver.max_step_contact_s": h_contact / 10,
+                                             "solver.contact_period_fraction": fraction / 10}))
+        assert b.is_valid
+        rb = summary_row(b.summary)
     for k in keys:
         assert np.isfinite(ra[k]) and ra[k] == pytest.approx(rb[k], rel=0.01), (k, ra[k], rb[k])
-    if variant == "pre-change policy" and ctf == 0.1:
+    if variant == "pre-change values" and ctf == 0.1:
         # The point of the change: a forward whirl in a third of the steps or fewer.
-        assert a.summary["n_steps_accepted"] < b.summary["n_steps_accepted"] / 3
+        assert a.summary["n_steps_accepted"] < rb["n_steps_accepted"] / 3

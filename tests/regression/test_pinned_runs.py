@@ -24,13 +24,27 @@ def test_pinned_summary(name):
         assert got[k] == pytest.approx(ref[k], rel=0.02, abs=2), k
 
 
+# How close the former numbers are held: the forward drop's to 1e-8 (seen: 6e-11), the c_Tf = 2
+# drop's to 1e-3 (seen: 4e-4, its final axial position mid-bounce; its peak force 4e-5): its
+# bounces amplify the step sizes' rounding-level differences, as any bounce count does.
+PRE_SPIN_FRAME_REL = {"sun2021_50ms": 1e-8, "sun2021_ctf2_50ms": 1e-3}
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_the_pre_spin_frame_policy_gives_the_former_numbers_bit_for_bit(name):
-    """``*_pre_spin_frame.json`` were written by the integrator before the spin frame (24626bf);
-    the inertial frame with the caps of that time is that integrator, to the last bit."""
+def test_the_pre_spin_frame_policy_gives_the_former_numbers(name):
+    """``*_pre_spin_frame.json`` were written by the integrator before the spin frame (24626bf).
+    The inertial frame with the caps of that time steps as it did; the right-hand side's
+    arithmetic has been reordered since (fewer divisions on its longest chain, exp/log for pow
+    and cbrt), which moves the numbers by rounding, and the bounces' step control amplifies it."""
     ref = json.loads((DATA / f"{name}_pre_spin_frame.json").read_text())
     got = run(name, PRE_SPIN_FRAME)
-    assert got == ref
+    assert got["termination"] == ref["termination"]
+    for k in FLOAT_KEYS:
+        assert got[k] == pytest.approx(ref[k], rel=PRE_SPIN_FRAME_REL[name], abs=1e-15), k
+    for k in INT_KEYS:
+        assert got[k] == ref[k], k
+    assert got["n_steps_accepted"] == pytest.approx(ref["n_steps_accepted"], rel=0.01)
+    assert got["n_events"] == ref["n_events"]
 
 
 def test_summary_converges_when_rtol_is_divided_by_ten():

@@ -45,8 +45,14 @@ def _rigid_of(cfg: Config) -> Config:
 
 @pytest.mark.parametrize("n_modes", [0, 2])
 def test_a_very_stiff_shaft_reproduces_the_rigid_rotor(stiff, n_modes):
-    flex = rd.simulate(_case(stiff, n_modes))
-    rigid = rd.simulate(_rigid_of(_case(stiff, n_modes)))
+    # At rtol / 10: at the preset's tolerance a grazing contact at the lower station, and the
+    # cylinder friction after it (3 %), turn on the last bits of ROSS's mass matrix, which its
+    # assembly sums in an order that changes with PYTHONHASHSEED (seen: 145.3 J or 150.1 J by
+    # the seed, the rigid rotor 145.1 J); at rtol / 10 every seed agrees to 0.4 %.
+    case = _case(stiff, n_modes)
+    case = case.with_overrides({"solver.rtol": case.solver.rtol / 10})
+    flex = rd.simulate(case)
+    rigid = rd.simulate(_rigid_of(case))
     f, r = flex.summary, rigid.summary
     assert f["valid_result"] and r["valid_result"], (f["invalid_reasons"], r["invalid_reasons"])
     assert f["n_radial_contacts"] == r["n_radial_contacts"] > 5

@@ -80,13 +80,15 @@ def load_distribution_u(dr: float, da: float, SG: float, Ar0: float, Aa0: float,
     if Aa < 0.0:
         Aa = 0.0
     if mode == 0.0:
-        num = dr + da * Aa / Ar
+        # ε/(1+ε) = num/(num + 2δ_r) with num = δ_r + δ_a tan α'_c, both sides taken times
+        # A_r (tan α'_c = A_a/A_r, A_r > 0): one division where the quotients needed three
+        num = dr * Ar + da * Aa
         if dAr != 0.0 or dAa != 0.0 or dSG != 0.0:
             # the approach over cos α'_c, as δ_a tan α'_c is δ_a sin α'_c over cos α'_c
-            num += dAr + dAa * Aa / Ar - dSG * np.sqrt(Ar * Ar + Aa * Aa) / Ar
+            num += dAr * Ar + dAa * Aa - dSG * np.sqrt(Ar * Ar + Aa * Aa)
         if num <= 0.0:
             return 0.0
-        return num / (num + 2.0 * dr)
+        return num / (num + 2.0 * dr * Ar)
     dmax = np.sqrt(Ar * Ar + Aa * Aa) - SG - dSG
     Ar_pi = Ar0 - dr + dAr
     dpi = np.sqrt(Ar_pi * Ar_pi + Aa * Aa) - SG - dSG
@@ -126,9 +128,8 @@ def row_forces_sjovall(dr: float, da: float, p: np.ndarray, off: int, dAr: float
         return 0.0, 0.0, 0.0
     jr, ja = sjovall_from_u(u)
     Qmax = p[off + R_KN] * dmax * np.sqrt(dmax)
-    A = SG + dSG + dmax  # as A itself, in the form the forces were always taken (to the bit)
-    Z = p[off + R_Z]
-    return Z * Qmax * jr * Ar / A, Z * Qmax * ja * Aa / A, Qmax
+    ZQ_A = p[off + R_Z] * Qmax / A  # the load along the contact normal, over its length
+    return ZQ_A * jr * Ar, ZQ_A * ja * Aa, Qmax
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")

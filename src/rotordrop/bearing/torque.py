@@ -15,6 +15,15 @@ from .layout import R_C0, R_DM, R_F0, R_FY, R_FZ, R_NU, R_P1_MODE, R_X0, R_Y0
 RAD_S_TO_RPM = 30.0 / np.pi
 
 
+@njit(cache=True, borrowed=True, error_model="numpy", inline="always")
+def _power(x: float, y: float) -> float:
+    """x^y for x ≥ 0, as exp(y ln x): glibc takes a fifth less time for it than for pow or
+    cbrt, which the right-hand side calls at every evaluation (a few ulp, not pow's one)."""
+    if x > 0.0:
+        return np.exp(y * np.log(x))
+    return 1.0 if y == 0.0 else 0.0
+
+
 @njit(cache=True, borrowed=True, error_model="numpy")
 def viscous_torque_Nm(speed_rad_s: float, p: np.ndarray, off: int) -> float:
     """M0 = 1e-7 f0 (ν n)^(2/3) d_m³ for ν n ≥ 2000, else 160e-7 f0 d_m³ (N mm → N m).
@@ -25,8 +34,7 @@ def viscous_torque_Nm(speed_rad_s: float, p: np.ndarray, off: int) -> float:
     """
     nu_n = p[off + R_NU] * abs(speed_rad_s) * RAD_S_TO_RPM
     dm_mm = p[off + R_DM] * 1e3
-    c = np.cbrt(nu_n)
-    return 1e-10 * p[off + R_F0] * max(c * c, 160.0) * dm_mm * dm_mm * dm_mm
+    return 1e-10 * p[off + R_F0] * max(_power(nu_n, 2.0 / 3.0), 160.0) * dm_mm * dm_mm * dm_mm
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
@@ -46,7 +54,9 @@ def load_torque_Nm(Fr_N: float, Fa_N: float, p: np.ndarray, off: int) -> float:
         P1 = max(3.0 * Fa - 0.1 * Fr, Fr)
     else:
         P1 = max(Fa - 0.1 * Fr, Fr)
-    f1 = p[off + R_FZ] * (P0 / p[off + R_C0]) ** p[off + R_FY]
+    # times 1/C0, not over C0: the reciprocal of a constant is ready long before P0, so the
+    # right-hand side's longest chain (loads, then this, then pow) holds one division fewer
+    f1 = p[off + R_FZ] * _power(P0 * (1.0 / p[off + R_C0]), p[off + R_FY])
     return 1e-3 * f1 * P1 * p[off + R_DM] * 1e3
 
 

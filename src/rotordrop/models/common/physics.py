@@ -29,7 +29,8 @@ def polar_kinematics(x: float, y: float, vx: float, vy: float) -> tuple[float, f
     tangential speed (model.md Eq. 1.2); at r = 0 the normal is +x and both rates are 0."""
     r = np.sqrt(x * x + y * y)
     if r > 0.0:
-        return r, x / r, y / r, (x * vx + y * vy) / r, (x * vy - y * vx) / r
+        inv_r = 1.0 / r  # one division for the four: they start every contact's chain
+        return r, x * inv_r, y * inv_r, (x * vx + y * vy) * inv_r, (x * vy - y * vx) * inv_r
     return r, 1.0, 0.0, 0.0, 0.0
 
 
@@ -57,6 +58,22 @@ def face_slip_velocity(face_radius: float, spin_speed: float, ring_speed: float)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
+def sopanen_force_ratio(
+    deflection: float, deflection_rate: float, c_d: float, exponent: float = 1.5
+) -> float:
+    """F / F_el = max(1 + c_d n δ̇/δ, 0) of Eq. 5.1 (with k = n F_el/δ); 0 for δ ≤ 0.
+
+    It needs the deflection and its rate alone, not the elastic force: a caller that shares
+    the damped load among a bearing's rows (the ring torque, model.md §7.1) has it without
+    waiting for the load model, which keeps a division off the right-hand side's longest chain.
+    """
+    if deflection <= 0.0:
+        return 0.0
+    ratio = 1.0 + c_d * exponent * deflection_rate / deflection
+    return ratio if ratio > 0.0 else 0.0
+
+
+@njit(cache=True, borrowed=True, error_model="numpy")
 def sopanen_damped_force(
     elastic_force: float, deflection: float, deflection_rate: float, c_d: float,
     exponent: float = 1.5,
@@ -65,13 +82,13 @@ def sopanen_damped_force(
 
     Sopanen & Mikkola (2003) after Krämer (1993): damping proportional to the linearised
     Hertz stiffness (n = 3/2 of point contact; 10/9 of a roller's line contact, δ then the
-    rollers' compression, model.md §14); the clip at zero forbids adhesion.
+    rollers' compression, model.md §14); the clip at zero forbids adhesion. F is taken as
+    F_el times :func:`sopanen_force_ratio`.
     """
     if deflection <= 0.0 or elastic_force <= 0.0:
         return 0.0, 0.0
-    k = exponent * elastic_force / deflection
-    f = elastic_force + c_d * k * deflection_rate
-    return (f if f > 0.0 else 0.0), k
+    return (elastic_force * sopanen_force_ratio(deflection, deflection_rate, c_d, exponent),
+            exponent * elastic_force / deflection)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")

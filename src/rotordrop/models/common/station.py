@@ -30,7 +30,13 @@ from ...bearing.layout import (
 from ...bearing.loads import pair_forces, row_forces_sjovall
 from ...bearing.roller import roller_radial_force
 from ...bearing.roller_bearing import LINE_EXPONENT
-from .physics import polar_kinematics, ring_friction_torque, sliding_velocity, sopanen_damped_force
+from .physics import (
+    polar_kinematics,
+    ring_friction_torque,
+    sliding_velocity,
+    sopanen_damped_force,
+    sopanen_force_ratio,
+)
 
 
 @njit(cache=True, borrowed=True, error_model="numpy", inline="always")
@@ -120,9 +126,9 @@ def station(
         # A roller's k: line contact's exponent on the most loaded roller's compression (dr_c,
         # beyond the play), as the balls' 3/2 (model.md §14)
         # A bushing's exponent is its law's local one, k δ/F, so that k is its tangent.
-        Fn, kr = sopanen_damped_force(fn, dr_c, rdot, c_d,
-                                      (kb * dr_c / fn if fn > 0.0 else 1.0) if bush else
-                                      (LINE_EXPONENT if p[row + R_KIND] == 1.0 else 1.5))
+        n_k = ((kb * dr_c / fn if fn > 0.0 else 1.0) if bush else
+               (LINE_EXPONENT if p[row + R_KIND] == 1.0 else 1.5))
+        Fn, kr = sopanen_damped_force(fn, dr_c, rdot, c_d, n_k)
         if bush:
             if fn > bushing_limit_load(p[row + R_BPLIM], p[row + R_BL], journal_radius,
                                        ring_radius, p[row + R_BH1], p[row + R_BH2]):
@@ -130,7 +136,8 @@ def station(
         elif q > p[row + R_Q_LIMIT] or dr_c > p[row + R_SG_LIMIT]:
             valid = 0.0
         # Each row carries its own share of the damped load (Palmgren per row, model.md §7.1).
-        scale = Fn / fn if fn > 0.0 else 0.0
+        # (F_n / F_n,el, from the deflection alone: the torque need not wait for the load model)
+        scale = sopanen_force_ratio(dr_c, rdot, c_d, n_k) if fn > 0.0 else 0.0
         pr = 1.0 if pair else 0.0
         T_run = 0.0 if bush else ring_friction_torque(ctf, ring_speed, frA * scale, faA,
                                                       frB * scale, faB, pr, p, row)
