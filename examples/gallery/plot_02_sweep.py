@@ -20,10 +20,10 @@ Python, the way ``rotordrop sweep`` does on the command line.
 # is a hash of its validated configuration, so a study folder can be resumed after an
 # interruption.
 #
-# The runs are shortened to 2 s. A forward drop's transition ends within 0.35 s here and the
+# The runs are shortened to 2 s. A forward drop's transition ends within 0.5 s here and the
 # whirl verdict is taken at 0.5 s, so the verdicts and T_t are those of the paper's 20 s runs;
 # only the late force windows are cut, and the windows are set to [0, 0.5) and [0.5, 2) s to
-# match. The full 40-value sweep with 20 s runs takes 7.4 s on two cores, summaries only
+# match. The full 40-value sweep with 20 s runs takes about 3 s on two cores, summaries only
 # (README, *Speed*).
 
 import tempfile
@@ -96,17 +96,18 @@ backward = view[view["whirl"] == "backward"]["c_Tf"]
 print(f"forward up to c_Tf = {forward.max():g}, backward from c_Tf = {backward.min():g}")
 
 # %%
-# On ``sun2021`` every drop up to 0.4 whirls forward, and from 0.5 on they whirl backward:
-# first as a bouncing backward rub with the ring still turning, then, at 1.5 and 2, as a dry
-# whip with the ring braked, whose forces of several MN lie far outside the bearing model's
-# range (the column "out of range from [s]" says from when). The drop at 0.6 is irregular at
-# the check (its mean whirl speed changes sign inside the window), so it runs its 2 s. The
-# first-window maximum of the forward and backward-rub drops stays at 9.5 kN (13 kN for the
-# irregular one): the first impacts happen before the ring torque has had time to matter.
+# On ``sun2021`` every drop up to 0.4 whirls forward, the drop at 0.5 whirls backward, the one
+# at 0.6 forward again (its transition takes 0.49 s, and it runs its 2 s), and from 0.8 on
+# they all whirl backward: first as a bouncing backward rub with the ring still turning, then,
+# at 1.5 and 2, as a dry whip with the ring braked, whose forces of several MN lie far outside
+# the bearing model's range (the column "out of range from [s]" says from when). The
+# first-window maximum of the forward and backward-rub drops stays at 9.5 kN (10.7 and
+# 12.7 kN at 0.5 and 0.6): the first impacts happen before the ring torque has had time to
+# matter.
 #
-# The edge between 0.4 and 0.5 belongs to this one touchdown state. Between forward and
+# The edges between 0.4 and 0.8 belong to this one touchdown state. Between forward and
 # backward whirl lies a band where the outcome turns on the state at touchdown: over eight
-# perturbed touchdowns, ``sun2021`` whirls backward from c_Tf = 0.547 on (docs/estimate.md).
+# perturbed touchdowns, ``sun2021`` whirls backward from c_Tf = 0.507 on (docs/estimate.md).
 # :doc:`plot_03_monte_carlo` asks that question with random touchdowns.
 
 # %%

@@ -95,13 +95,12 @@ print(f"over the band: {k} of {n} drops backward, P(backward) = {k / n:.2f}, "
 
 # %%
 # With four drops per point an interval spans most of [0, 1]: the study says that backward
-# whirl is possible at 0.35 and 0.4, not how likely it is, and none of the four drops at 0.3
-# says it is impossible there. The validation study (``make validate``, docs/validation.md)
-# draws 50 drops per point, with another perturbation of the touchdown (the unbalance by
-# ±0.5 %, the offset by 5 µm, a lateral velocity of 1 mm/s): P(backward) = 0.08 [0.02, 0.19]
-# at 0.3, 0.70 [0.55, 0.83] at 0.35 and 0.98 [0.89, 1.00] at 0.4. A random unbalance phase
-# changes the touchdown by more than those small perturbations, so the counts here need not
-# follow theirs.
+# whirl is possible at 0.3, 0.35 and 0.4, not how likely it is. The validation study
+# (``make validate``, docs/validation.md) draws 50 drops per point, with another perturbation
+# of the touchdown (the unbalance by ±0.5 %, the offset by 5 µm, a lateral velocity of
+# 1 mm/s): P(backward) = 0.12 [0.05, 0.24] at 0.3, 0.66 [0.51, 0.79] at 0.35 and
+# 0.98 [0.89, 1.00] at 0.4. A random unbalance phase changes the touchdown by more than those
+# small perturbations, so the counts here need not follow theirs.
 
 fig, ax = plt.subplots(figsize=(7.0, 4.0), layout="constrained")
 plots.plot_backward_probability(table, ax=ax)

@@ -150,9 +150,10 @@ for k in cfg.analysis.shaft_nodes:
 # %%
 # The shaft bends by about a third of a millimetre between its bearings, where the
 # clearance is 0.19 mm: a rigid model has no such motion. The difference shows in the
-# contacts. Over the first 100 ms the rigid counterpart, ``sun2021_b``, hits its bearings
-# with up to 43.3 kN against the flexible rotor's 9.6 kN, and over 20 s it whirls backward
-# where the flexible rotor whirls forward (docs/model.md §13.1).
+# contacts. Over the first 100 ms the rigid counterpart, ``sun2021_b``, hits its upper bearing
+# with up to 43.3 kN against the flexible rotor's 9.6 kN (its lower one with 60.8 kN against
+# 3.7 kN), and over 20 s it whirls backward where the flexible rotor whirls forward
+# (docs/model.md §13.1).
 #
 # :func:`~rotordrop.analysis.plots.plot_shaft` draws the deflected shape at the sample where a
 # journal point is farthest out, with the envelope over the run;

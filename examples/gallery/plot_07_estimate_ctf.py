@@ -83,7 +83,7 @@ print(f"margin {m['margin']:.4g} ({m['threshold_over_estimate']:.3g} × the esti
 
 # %%
 # The estimate is within 0.02 % of the c_Tf the record was made with, and its interval is
-# ±0.5 %. The machine starts to whirl backward at about 2.7 times that c_Tf: a bearing whose
+# ±0.5 %. The machine starts to whirl backward at about 2.5 times that c_Tf: a bearing whose
 # torque grows by that factor would put the machine into the band of mixed outcomes, where a
 # drop whirls forward or backward depending on its touchdown. The onset is resolved by eight
 # drops per point, so it is the margin's conservative end, not a hard floor: single drops
