@@ -80,6 +80,8 @@ def load_distribution_u(dr: float, da: float, SG: float, Ar0: float, Aa0: float,
     if Aa < 0.0:
         Aa = 0.0
     if mode == 0.0:
+        if Ar <= 0.0:
+            return 0.0  # a groove grown past its own centre (no loaded contact angle)
         # ε/(1+ε) = num/(num + 2δ_r) with num = δ_r + δ_a tan α'_c, both sides taken times
         # A_r (tan α'_c = A_a/A_r, A_r > 0): one division where the quotients needed three
         num = dr * Ar + da * Aa

@@ -16,12 +16,13 @@ RAD_S_TO_RPM = 30.0 / np.pi
 
 
 @njit(cache=True, borrowed=True, error_model="numpy", inline="always")
-def _power(x: float, y: float) -> float:
-    """x^y for x ≥ 0, as exp(y ln x): glibc takes a fifth less time for it than for pow or
-    cbrt, which the right-hand side calls at every evaluation (a few ulp, not pow's one)."""
-    if x > 0.0:
+def power(x: float, y: float) -> float:
+    """x^y: for finite x > 0 as exp(y ln x), which glibc computes in a fifth less time than pow
+    or cbrt (its error grows as |y ln x| ulp: within 24 ulp of pow over the torque's ranges,
+    tested); anything else (0, a negative, inf, NaN) as pow does, so a non-finite value shows."""
+    if 0.0 < x < np.inf:
         return np.exp(y * np.log(x))
-    return 1.0 if y == 0.0 else 0.0
+    return x**y
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
@@ -34,7 +35,7 @@ def viscous_torque_Nm(speed_rad_s: float, p: np.ndarray, off: int) -> float:
     """
     nu_n = p[off + R_NU] * abs(speed_rad_s) * RAD_S_TO_RPM
     dm_mm = p[off + R_DM] * 1e3
-    return 1e-10 * p[off + R_F0] * max(_power(nu_n, 2.0 / 3.0), 160.0) * dm_mm * dm_mm * dm_mm
+    return 1e-10 * p[off + R_F0] * max(power(nu_n, 2.0 / 3.0), 160.0) * dm_mm * dm_mm * dm_mm
 
 
 @njit(cache=True, borrowed=True, error_model="numpy")
@@ -56,7 +57,7 @@ def load_torque_Nm(Fr_N: float, Fa_N: float, p: np.ndarray, off: int) -> float:
         P1 = max(Fa - 0.1 * Fr, Fr)
     # times 1/C0, not over C0: the reciprocal of a constant is ready long before P0, so the
     # right-hand side's longest chain (loads, then this, then pow) holds one division fewer
-    f1 = p[off + R_FZ] * _power(P0 * (1.0 / p[off + R_C0]), p[off + R_FY])
+    f1 = p[off + R_FZ] * power(P0 * (1.0 / p[off + R_C0]), p[off + R_FY])
     return 1e-3 * f1 * P1 * p[off + R_DM] * 1e3
 
 

@@ -63,9 +63,10 @@ def sopanen_force_ratio(
 ) -> float:
     """F / F_el = max(1 + c_d n δ̇/δ, 0) of Eq. 5.1 (with k = n F_el/δ); 0 for δ ≤ 0.
 
-    It needs the deflection and its rate alone, not the elastic force: a caller that shares
-    the damped load among a bearing's rows (the ring torque, model.md §7.1) has it without
-    waiting for the load model, which keeps a division off the right-hand side's longest chain.
+    For a constant exponent n (balls, rollers) it needs the deflection and its rate alone, not
+    the elastic force: a caller that shares the damped load among a bearing's rows (the ring
+    torque, model.md §7.1) has it without waiting for the load model, which keeps a division
+    off the right-hand side's longest chain.
     """
     if deflection <= 0.0:
         return 0.0
